@@ -1,0 +1,253 @@
+"""Case generator: a scene's parameters + the solver's template -> an OpenFOAM case.
+
+The template (``cases/template/<solver>/``) holds real OpenFOAM files with
+``@name@`` placeholders. Files with ``SOLID`` in their name are written once
+per granular phase (``alpha.SOLID`` -> ``alpha.small``, ``alpha.large``).
+Nothing is written until the scene has been validated, and an existing case
+is only replaced with ``force=True``; a case that already holds results
+(time directories other than 0) is never replaced.
+
+Command line (``drum-case``)::
+
+    drum-case generate SCENE [-o DIR] [--set key=value ...] [--force]
+    drum-case run CASE [--no-resume]
+    drum-case list
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import shutil
+import sys
+from pathlib import Path
+from typing import Any
+
+from cases.scene import SCENES_FILE, Scene, SceneError, load_scene, load_table
+from mesh.drum_mesh import GEO_FILE, cell_count
+
+ROOT = Path(__file__).resolve().parent.parent
+TEMPLATES = Path(__file__).resolve().parent / "template"
+_PLACEHOLDER = re.compile(r"@([a-z_][a-z0-9_]*)@")
+
+
+def _foam(value: Any) -> str:
+    """A Python value as OpenFOAM dictionary text."""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def scene_values(scene: Scene) -> dict[str, str]:
+    """Every placeholder value of the case-wide template files."""
+    values = {k: _foam(getattr(scene, k)) for k in scene.__dataclass_fields__
+              if k not in ("phases", "notes")}
+    nc, nr = scene.mesh_counts
+    r = scene.drum_radius
+    bed_top = -r + scene.bed_depth
+    solids = scene.phases
+    values.update(
+        template=scene.solver,
+        scene=scene.name,
+        drum_root=str(ROOT),
+        drum_radius=_foam(r),
+        omega=_foam(scene.omega),
+        mesh_nc=str(nc),
+        mesh_nr=str(nr),
+        mesh_cells=str(cell_count(nc, nr)),
+        bed_box_min=f"{-2 * r!r} {-2 * r!r} -1",
+        bed_box_max=f"{2 * r!r} {bed_top!r} 1",
+        alpha_air_bed=_foam(1.0 - scene.alpha_initial),
+        solid_alpha_fields=" ".join(f"alpha.{p.name}" for p in solids),
+        solid_theta_fields=" ".join(f"Theta.{p.name}" for p in solids),
+        default_solid_values="\n".join(
+            f"    volScalarFieldValue alpha.{p.name} 0" for p in solids),
+        bed_solid_values="\n".join(
+            f"            volScalarFieldValue alpha.{p.name} "
+            f"{_foam(scene.alpha_initial * p.fraction)}" for p in solids),
+        max_delta_t=_foam(scene.max_delta_t),
+        write_interval=_foam(scene.write_interval),
+    )
+    if len(solids) == 1:
+        # Two-phase templates name their one solid in case-wide files.
+        values.update(phase_values(scene, 0))
+    return values
+
+
+def phase_values(scene: Scene, index: int) -> dict[str, str]:
+    """Placeholder values of a per-phase (``SOLID``) file."""
+    p = scene.phases[index]
+    return {"phase": p.name, "d": _foam(p.diameter), "rho": _foam(p.density),
+            "fraction": _foam(p.fraction)}
+
+
+def render(text: str, values: dict[str, str], source: Path) -> str:
+    """Fill ``@name@`` placeholders; an unknown name is an error, not a blank."""
+    def fill(match: re.Match[str]) -> str:
+        key = match.group(1)
+        if key not in values:
+            raise SceneError(f"template {source}: no value for placeholder '@{key}@'")
+        return values[key]
+
+    return _PLACEHOLDER.sub(fill, text)
+
+
+def has_results(case: Path) -> bool:
+    """Whether a case directory holds written times beyond 0 (or processor dirs)."""
+    for child in case.iterdir() if case.is_dir() else ():
+        if child.is_dir() and child.name.startswith("processor"):
+            return True
+        try:
+            if child.is_dir() and float(child.name) > 0:
+                return True
+        except ValueError:
+            pass
+    return False
+
+
+def generate(scene: Scene, case: Path, force: bool = False) -> Path:
+    """Write the case for a scene into ``case``.
+
+    Parameters
+    ----------
+    scene : Scene
+        A validated scene.
+    case : Path
+        Target directory; created if missing.
+    force : bool
+        Replace the files of an existing case that has no results yet.
+
+    Returns
+    -------
+    Path
+        The case directory.
+    """
+    case = Path(case)
+    template = TEMPLATES / scene.solver
+    if not template.is_dir():
+        raise SceneError(f"parameter 'solver': no template {template}")
+    if case.exists() and any(case.iterdir()):
+        if has_results(case):
+            raise SceneError(f"{case} already holds results; not overwriting them"
+                             " (run its Allclean, or generate elsewhere)")
+        if not force and (case / "scene.json").exists():
+            raise SceneError(f"{case} exists; use --force to regenerate it")
+    values = scene_values(scene)
+    rendered: dict[Path, str] = {}
+    for src in sorted(template.rglob("*")):
+        if src.is_dir():
+            continue
+        rel = src.relative_to(template)
+        text = src.read_text()
+        if "SOLID" in rel.name:
+            for i in range(len(scene.phases)):
+                pv = {**values, **phase_values(scene, i)}
+                out = rel.with_name(rel.name.replace("SOLID", scene.phases[i].name))
+                rendered[out] = render(text, pv, src)
+        else:
+            rendered[rel] = render(text, values, src)
+    # Everything rendered without error: only now touch the disk.
+    case.mkdir(parents=True, exist_ok=True)
+    for stale in ("0.orig", "0"):
+        if (case / stale).is_dir():
+            shutil.rmtree(case / stale)
+    for rel, text in rendered.items():
+        out = case / rel
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text)
+        if rel.name in ("Allrun", "Allclean"):
+            out.chmod(0o755)
+    shutil.copy(GEO_FILE, case / "drum.geo")
+    (case / "scene.json").write_text(json.dumps(scene_record(scene), indent=2) + "\n")
+    return case
+
+
+def scene_record(scene: Scene) -> dict[str, Any]:
+    """The scene's parameters and derived values, as written to ``scene.json``."""
+    from dataclasses import asdict
+
+    record = asdict(scene)
+    record["derived"] = {
+        "drum_radius": scene.drum_radius, "omega": scene.omega, "period": scene.period,
+        "froude": scene.froude, "bed_depth": scene.bed_depth,
+        "fill_area_fraction": scene.fill_area_fraction,
+        "mesh_counts": list(scene.mesh_counts), "mesh_cells": cell_count(*scene.mesh_counts),
+    }
+    return record
+
+
+def read_scene(case: Path) -> Scene:
+    """The scene a case was generated from (its ``scene.json``)."""
+    from cases.scene import from_mapping
+
+    path = Path(case) / "scene.json"
+    if not path.exists():
+        raise SceneError(f"{case} has no scene.json: not a generated drum case")
+    record = json.loads(path.read_text())
+    record.pop("derived", None)
+    return from_mapping(record.pop("name"), record)
+
+
+def _parse_value(text: str) -> Any:
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        return text
+
+
+def parse_overrides(pairs: list[str]) -> dict[str, Any]:
+    """``["fill=0.2", "rpm=5"]`` -> ``{"fill": 0.2, "rpm": 5}``."""
+    out: dict[str, Any] = {}
+    for pair in pairs:
+        if "=" not in pair:
+            raise SceneError(f"--set takes key=value, got {pair!r}")
+        key, value = pair.split("=", 1)
+        out[key.strip()] = _parse_value(value.strip())
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``drum-case``."""
+    parser = argparse.ArgumentParser(prog="drum-case", description="Generate and run drum cases.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    g = sub.add_parser("generate", help="write a case from the scene table")
+    g.add_argument("scene")
+    g.add_argument("-o", "--output", type=Path, help="case directory (default cases/SCENE)")
+    g.add_argument("--table", type=Path, default=SCENES_FILE)
+    g.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a parameter (JSON value), e.g. --set fill=0.2")
+    g.add_argument("--force", action="store_true", help="replace an existing case without results")
+    r = sub.add_parser("run", help="run or resume a generated case, with progress")
+    r.add_argument("case", type=Path)
+    r.add_argument("--no-resume", action="store_true", help="start again from time 0")
+    r.add_argument("--end-time", type=float, help="override endTime [s]")
+    sub.add_parser("list", help="list the scenes of the table")
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "generate":
+            scene = load_scene(args.scene, args.table, **parse_overrides(args.set))
+            out = generate(scene, args.output or ROOT / "cases" / scene.name, force=args.force)
+            nc, nr = scene.mesh_counts
+            print(f"{out}: {scene.solver}, {len(scene.phases)} solid phase(s),"
+                  f" {cell_count(nc, nr)} cells, fill {scene.fill:g} by {scene.fill_definition}"
+                  f" (bed depth {scene.bed_depth * 1e3:.1f} mm), {scene.rpm:g} rpm,"
+                  f" Fr = {scene.froude:.2e}")
+        elif args.command == "run":
+            from cases.run import run_case
+
+            return run_case(args.case, resume=not args.no_resume, end_time=args.end_time)
+        elif args.command == "list":
+            for name, raw in load_table().items():
+                print(f"{name:16s} {raw.get('notes', '')}")
+    except SceneError as err:
+        print(f"drum-case: error: {err}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,255 @@
+"""Run a generated case: resume from its latest time, show progress, stop on divergence.
+
+The solver's output goes to ``log.<solver>`` (appended to on a resume, with a
+marker line). While it runs, one line of progress is printed every few
+seconds: simulated time, revolutions, time step, wall time and ETA. A run
+that diverges (a NaN residual, a floating-point exception, a fatal error,
+a negative temperature) is stopped at once with a message naming the field
+and the time; the times already written are kept.
+
+The state of the last run is written to ``postProcessing/run_status.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from foamlib import FoamFile
+
+_TIME = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
+_DT = re.compile(r"^deltaT = ([0-9.eE+-]+)")
+_SOLVING = re.compile(r"Solving for ([A-Za-z0-9_.:()]+), Initial residual = ([^,]+), "
+                      r"Final residual = ([^,]+)")
+# Markers of a dead or dying run in an OpenFOAM log (the banner's "trapFpe:
+# Floating point exception trapping enabled" is not one of them).
+_FATAL = ("FOAM FATAL", "Negative initial temperature", "Foam::sigFpe::sigHandler",
+          "Foam::sigSegv::sigHandler", "Maximum number of iterations exceeded")
+
+
+class RunError(RuntimeError):
+    """The solver could not be started, or it diverged."""
+
+
+@dataclass
+class RunStatus:
+    """What ``postProcessing/run_status.json`` records."""
+
+    status: str = "running"          # running | finished | diverged | failed | interrupted
+    solver: str = ""
+    start_time: float = 0.0
+    sim_time: float = 0.0
+    end_time: float = 0.0
+    period: float = 0.0
+    steps: int = 0
+    wall_seconds: float = 0.0         # this invocation
+    wall_seconds_total: float = 0.0   # all invocations, from the previous status
+    sim_seconds_total: float = 0.0
+    message: str = ""
+    log_tail: list[str] = field(default_factory=list)
+
+    @property
+    def revolutions(self) -> float:
+        return self.sim_time / self.period if self.period else math.nan
+
+
+def written_times(case: Path) -> list[float]:
+    """Times written in the case (serial, or processor0 for a decomposed case)."""
+    def times(d: Path) -> list[float]:
+        out = []
+        for child in d.iterdir() if d.is_dir() else ():
+            try:
+                t = float(child.name)
+            except ValueError:
+                continue
+            if child.is_dir() and any(child.iterdir()):
+                out.append(t)
+        return sorted(out)
+
+    serial = times(case)
+    parallel = times(case / "processor0")
+    return sorted(set(serial) | set(parallel))
+
+
+def _format_seconds(s: float) -> str:
+    if not math.isfinite(s):
+        return "?"
+    s = int(round(s))
+    h, rem = divmod(s, 3600)
+    m, sec = divmod(rem, 60)
+    return f"{h}h{m:02d}m" if h else f"{m}m{sec:02d}s"
+
+
+def _diagnose(line: str, last_time: float) -> str | None:
+    """A divergence message for a log line, or None."""
+    m = _SOLVING.search(line)
+    if m:
+        for value in (m.group(2), m.group(3)):
+            if value.strip().lower() in ("nan", "-nan", "inf", "-inf"):
+                return f"field {m.group(1)} diverged (residual {value.strip()}) at t = {last_time:g} s"
+    if "nan" in line.lower().split() and "=" in line:
+        return f"NaN in the solver output at t = {last_time:g} s: {line.strip()}"
+    for marker in _FATAL:
+        if marker in line:
+            return f"{marker.strip()} at t = {last_time:g} s: {line.strip()}"
+    return None
+
+
+def _set_start(case: Path, resume_from: float | None, end_time: float | None) -> None:
+    control = FoamFile(case / "system" / "controlDict")
+    with control:
+        control["startFrom"] = "latestTime" if resume_from else "startTime"
+        if end_time is not None:
+            control["endTime"] = end_time
+
+
+def _commands(case: Path, solver: str, n_procs: int) -> tuple[list[list[str]], list[str]]:
+    """(preparation commands, solver command)."""
+    if n_procs <= 1:
+        return [], [solver]
+    prep = []
+    if not (case / "processor0").is_dir():
+        prep.append(["decomposePar", "-force"])
+    mpirun = ["mpirun", "-np", str(n_procs)]
+    if os.geteuid() == 0:
+        mpirun.append("--allow-run-as-root")
+    mpirun += ["--oversubscribe"] if n_procs > (os.cpu_count() or 1) else []
+    return prep, [*mpirun, solver, "-parallel"]
+
+
+def run_case(case: Path, resume: bool = True, end_time: float | None = None,
+             progress_every: float = 10.0, out=sys.stdout) -> int:
+    """Run (or resume) the solver of a generated case; return 0 on success.
+
+    Parameters
+    ----------
+    case : Path
+        A generated case with its mesh and initial fields (``Allrun -mesh``).
+    resume : bool
+        Continue from the latest written time (default), else start at 0.
+    end_time : float, optional
+        Override ``endTime`` in ``system/controlDict``.
+    progress_every : float
+        Seconds between progress lines.
+    """
+    from cases.generate import read_scene
+
+    case = Path(case).resolve()
+    scene = read_scene(case)
+    if not (case / "constant" / "polyMesh" / "owner").exists():
+        raise RunError(f"{case} has no mesh: run its Allrun (or Allrun -mesh) first")
+    if not (case / "0").is_dir():
+        raise RunError(f"{case} has no 0/ directory: run its Allrun -mesh first")
+    solver = scene.solver
+    if shutil.which(solver) is None:
+        raise RunError(f"{solver} is not on the PATH: source scripts/env.sh")
+    status_path = case / "postProcessing" / "run_status.json"
+    status_path.parent.mkdir(exist_ok=True)
+    previous = json.loads(status_path.read_text()) if status_path.exists() else {}
+
+    times = written_times(case)
+    latest = times[-1] if times else 0.0
+    resume_from = latest if (resume and latest > 0) else None
+    target = end_time if end_time is not None else float(
+        FoamFile(case / "system" / "controlDict")["endTime"])
+    _set_start(case, resume_from, end_time)
+    if resume_from is not None and latest >= target - 1e-9:
+        print(f"{case.name}: already at t = {latest:g} s >= endTime {target:g} s", file=out)
+        return 0
+
+    status = RunStatus(solver=solver, start_time=latest if resume_from else 0.0,
+                       sim_time=latest if resume_from else 0.0, end_time=target,
+                       period=scene.period,
+                       wall_seconds_total=float(previous.get("wall_seconds_total", 0.0))
+                       if resume_from else 0.0,
+                       sim_seconds_total=float(previous.get("sim_seconds_total", 0.0))
+                       if resume_from else 0.0)
+    log_path = case / f"log.{solver}"
+    prep, cmd = _commands(case, solver, scene.n_procs)
+    for c in prep:
+        with open(case / f"log.{c[0]}", "w") as log:
+            if subprocess.run(c, cwd=case, stdout=log, stderr=subprocess.STDOUT).returncode:
+                raise RunError(f"{c[0]} failed, see {case / ('log.' + c[0])}")
+
+    mode = "a" if resume_from is not None and log_path.exists() else "w"
+    tail: list[str] = []
+    t0 = time.monotonic()
+    last_print = 0.0
+    with open(log_path, mode) as log:
+        if mode == "a":
+            log.write(f"\n// ---- drum-case run: resumed from t = {latest:g} s ----\n")
+        print(f"{case.name}: {' '.join(cmd)} from t = {status.sim_time:g} s to {target:g} s"
+              f" ({target / scene.period:.2f} rev), log in {log_path.name}", file=out, flush=True)
+        proc = subprocess.Popen(cmd, cwd=case, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True, bufsize=1, start_new_session=True)
+        dt = math.nan
+        try:
+            assert proc.stdout is not None
+            for line in proc.stdout:
+                log.write(line)
+                tail.append(line.rstrip())
+                del tail[:-40]
+                m = _TIME.match(line)
+                if m:
+                    status.sim_time = float(m.group(1))
+                    status.steps += 1
+                    continue
+                m = _DT.match(line)
+                if m:
+                    dt = float(m.group(1))
+                problem = _diagnose(line, status.sim_time)
+                if problem:
+                    status.status, status.message = "diverged", problem
+                    os.killpg(proc.pid, signal.SIGTERM)
+                    break
+                now = time.monotonic()
+                if now - last_print >= progress_every:
+                    last_print = now
+                    _progress(status, now - t0, dt, out)
+        except KeyboardInterrupt:
+            os.killpg(proc.pid, signal.SIGTERM)
+            status.status, status.message = "interrupted", "stopped by the user"
+        rc = proc.wait()
+    status.wall_seconds = time.monotonic() - t0
+    status.wall_seconds_total += status.wall_seconds
+    status.sim_seconds_total += status.sim_time - status.start_time
+    status.log_tail = tail[-20:]
+    if status.status == "running":
+        if rc == 0:
+            status.status = "finished"
+        else:
+            status.status = "failed"
+            status.message = f"{solver} exited with code {rc} at t = {status.sim_time:g} s"
+    if scene.n_procs > 1 and status.status == "finished":
+        with open(case / "log.reconstructPar", "w") as log:
+            subprocess.run(["reconstructPar", "-newTimes"], cwd=case, stdout=log,
+                           stderr=subprocess.STDOUT, check=False)
+    status_path.write_text(json.dumps({**asdict(status), "revolutions": status.revolutions},
+                                      indent=2) + "\n")
+    _progress(status, status.wall_seconds, dt, out)
+    if status.status != "finished":
+        print(f"{case.name}: {status.status.upper()}: {status.message}\n"
+              f"  the written times are kept (latest: {written_times(case)[-1:]});"
+              f" see {log_path}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _progress(status: RunStatus, wall: float, dt: float, out) -> None:
+    done = status.sim_time - status.start_time
+    left = status.end_time - status.sim_time
+    rate = wall / done if done > 0 else math.nan   # wall s per simulated s
+    eta = rate * left if done > 0 else math.nan
+    print(f"  t = {status.sim_time:9.4f} s  rev {status.revolutions:6.3f}"
+          f"  dt = {dt:.2e} s  steps {status.steps:7d}  wall {_format_seconds(wall)}"
+          f"  {rate * status.period:8.0f} s/rev  ETA {_format_seconds(eta)}",
+          file=out, flush=True)

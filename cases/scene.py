@@ -1,0 +1,345 @@
+"""Scene parameters: the one description of a drum case, and their checks.
+
+A scene is read from ``cases/scenes.toml`` (a ``[defaults]`` table and one
+``[scenes.NAME]`` table per scene, overriding the defaults) and validated
+before anything is written, so that a bad value stops with a message that
+names the parameter.
+
+Units are SI throughout: metres, kg/m3, seconds; ``rpm`` in revolutions per
+minute, ``friction_angle`` in degrees.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+SCENES_FILE = Path(__file__).with_name("scenes.toml")
+
+SOLVERS = ("twoPhaseEulerFoam",)
+FILL_DEFINITIONS = ("height", "volume")
+#: Cells across the bed depth below which the bed is not resolved.
+MIN_CELLS_ACROSS_BED = 4
+
+
+class SceneError(ValueError):
+    """A scene parameter is missing, unknown or out of range."""
+
+
+@dataclass(frozen=True)
+class SolidPhase:
+    """One granular phase.
+
+    Attributes
+    ----------
+    name : str
+        OpenFOAM phase name (``alpha.<name>``, ``U.<name>``, ...).
+    diameter : float
+        Particle diameter [m].
+    density : float
+        Material density [kg/m3].
+    fraction : float
+        Share of the total solids volume in the initial bed [-].
+    """
+
+    name: str
+    diameter: float
+    density: float
+    fraction: float = 1.0
+
+
+@dataclass(frozen=True)
+class Scene:
+    """All parameters of one generated case. See ``cases/scenes.toml``."""
+
+    name: str
+    phases: tuple[SolidPhase, ...]
+    solver: str = "twoPhaseEulerFoam"
+    # geometry and mesh
+    drum_diameter: float = 0.4
+    cells: int = 5500
+    mesh_ring_progression: float = 1.0
+    # operation
+    rpm: float = 2.0
+    fill: float = 0.15
+    fill_definition: str = "height"
+    gravity: float = 9.81
+    # initial state
+    alpha_initial: float = 0.55
+    theta_initial: float = 1e-6
+    # granular model
+    alpha_max: float = 0.62
+    alpha_min_friction: float = 0.5
+    restitution: float = 0.9
+    equilibrium: bool = False
+    viscosity_model: str = "Gidaspow"
+    conductivity_model: str = "Gidaspow"
+    granular_pressure_model: str = "Lun"
+    radial_model: str = "SinclairJackson"
+    frictional_stress_model: str = "JohnsonJacksonSchaeffer"
+    friction_fr: float = 0.05
+    friction_eta: float = 2.0
+    friction_p: float = 5.0
+    friction_angle: float = 28.5
+    friction_alpha_delta_min: float = 0.05
+    max_nut: float = 1000.0
+    air_viscosity: float = 1.84e-5
+    # numerics
+    end_time: float = 90.0
+    delta_t: float = 1e-3
+    adjust_time_step: bool = True
+    max_co: float = 1.0
+    max_delta_t: float = 5e-3
+    write_interval: float = 1.0
+    write_format: str = "binary"
+    n_outer_correctors: int = 3
+    n_correctors: int = 1
+    n_alpha_subcycles: int = 2
+    momentum_predictor: bool = False
+    face_momentum: bool = False
+    alpha_scheme: str = "vanLeer"
+    u_scheme: str = "limitedLinearV 1"
+    theta_scheme: str = "limitedLinear 1"
+    n_procs: int = 1
+    monitor_interval: int = 20
+    notes: str = ""
+
+    # ------------------------------------------------------------ derived
+    @property
+    def drum_radius(self) -> float:
+        """Drum radius R [m]."""
+        return 0.5 * self.drum_diameter
+
+    @property
+    def omega(self) -> float:
+        """Angular speed of the wall [rad/s], positive counter-clockwise."""
+        return self.rpm * 2.0 * math.pi / 60.0
+
+    @property
+    def period(self) -> float:
+        """Time of one revolution [s]."""
+        return 60.0 / self.rpm
+
+    @property
+    def froude(self) -> float:
+        """Froude number omega^2 R / g [-]."""
+        return self.omega**2 * self.drum_radius / self.gravity
+
+    @property
+    def bed_depth(self) -> float:
+        """Depth h of the initial bed at its deepest point [m].
+
+        ``fill_definition = "height"``: h = fill * D (the reference study's
+        "percent of the drum height"). ``"volume"``: h is such that the
+        circular segment below the chord holds ``fill`` of the drum's area.
+        """
+        if self.fill_definition == "height":
+            return self.fill * self.drum_diameter
+        return self.drum_radius * (1.0 - math.cos(0.5 * _segment_angle(self.fill)))
+
+    @property
+    def fill_area_fraction(self) -> float:
+        """Share of the drum's cross-section below the initial chord [-]."""
+        r = self.drum_radius
+        c = math.acos(1.0 - self.bed_depth / r)  # half-angle of the chord
+        return (c - math.sin(c) * math.cos(c)) / math.pi
+
+    @property
+    def mesh_counts(self) -> tuple[int, int]:
+        """O-grid counts (Nc, Nr) for the target cell count; see ``mesh.drum_mesh``."""
+        from mesh.drum_mesh import grid_counts
+
+        return grid_counts(self.cells)
+
+    def with_values(self, **values: Any) -> "Scene":
+        """A copy with some parameters replaced (and validated again)."""
+        return from_mapping(self.name, {**_as_mapping(self), **values})
+
+
+def _segment_angle(area_fraction: float) -> float:
+    """Central angle theta of a circular segment of the given area fraction.
+
+    Solves (theta - sin theta) / (2 pi) = area_fraction by bisection.
+    """
+    lo, hi = 0.0, 2.0 * math.pi
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if (mid - math.sin(mid)) / (2.0 * math.pi) < area_fraction:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def _as_mapping(scene: Scene) -> dict[str, Any]:
+    values = {f.name: getattr(scene, f.name) for f in dataclasses.fields(scene)}
+    values["phases"] = [dataclasses.asdict(p) for p in scene.phases]
+    values.pop("name")
+    return values
+
+
+_FIELDS = {f.name: f for f in dataclasses.fields(Scene)}
+_PHASE_KEYS = {f.name for f in dataclasses.fields(SolidPhase)}
+
+
+def _check_type(key: str, value: Any, default: Any) -> Any:
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise SceneError(f"parameter '{key}' must be true or false, got {value!r}")
+        return value
+    if isinstance(default, int):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise SceneError(f"parameter '{key}' must be a whole number, got {value!r}")
+        return value
+    if isinstance(default, float):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise SceneError(f"parameter '{key}' must be a number, got {value!r}")
+        if not math.isfinite(value):
+            raise SceneError(f"parameter '{key}' must be finite, got {value!r}")
+        return float(value)
+    if isinstance(default, str) and not isinstance(value, str):
+        raise SceneError(f"parameter '{key}' must be a string, got {value!r}")
+    return value
+
+
+def _phase(index: int, raw: Any) -> SolidPhase:
+    where = f"phases[{index}]"
+    if not isinstance(raw, dict):
+        raise SceneError(f"'{where}' must be a table with name, diameter, density")
+    unknown = set(raw) - _PHASE_KEYS
+    if unknown:
+        raise SceneError(f"unknown parameter '{where}.{sorted(unknown)[0]}'"
+                         f" (known: {', '.join(sorted(_PHASE_KEYS))})")
+    for key in ("name", "diameter", "density"):
+        if key not in raw:
+            raise SceneError(f"missing parameter '{where}.{key}'")
+    name = raw["name"]
+    if not isinstance(name, str) or not name.isidentifier() or name == "air":
+        raise SceneError(f"parameter '{where}.name' must be a plain word other than"
+                         f" 'air', got {name!r}")
+    values = {}
+    for key in ("diameter", "density", "fraction"):
+        if key in raw:
+            v = raw[key]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise SceneError(f"parameter '{where}.{key}' must be a number, got {v!r}")
+            if v <= 0:
+                raise SceneError(f"parameter '{where}.{key}' must be positive, got {v!r}")
+            values[key] = float(v)
+    if values["diameter"] > 0.05:
+        raise SceneError(f"parameter '{where}.diameter' is in metres: {values['diameter']}"
+                         " m is not a powder grain (1000 um = 1e-3)")
+    return SolidPhase(name=name, **values)
+
+
+def from_mapping(name: str, raw: dict[str, Any]) -> Scene:
+    """Build and validate a scene from a plain mapping (a TOML table).
+
+    Raises
+    ------
+    SceneError
+        Naming the first parameter that is unknown, missing, of the wrong
+        type or out of range.
+    """
+    unknown = sorted(set(raw) - set(_FIELDS) - {"name"})
+    if unknown:
+        raise SceneError(f"unknown parameter '{unknown[0]}' in scene '{name}'")
+    if "phases" not in raw or not raw["phases"]:
+        raise SceneError(f"missing parameter 'phases' in scene '{name}'")
+    phases = tuple(_phase(i, p) for i, p in enumerate(raw["phases"]))
+    values: dict[str, Any] = {}
+    for key, value in raw.items():
+        if key in ("phases", "name"):
+            continue
+        values[key] = _check_type(key, value, _FIELDS[key].default)
+    scene = Scene(name=name, phases=phases, **values)
+    validate(scene)
+    return scene
+
+
+def _positive(scene: Scene, *keys: str) -> None:
+    for key in keys:
+        if getattr(scene, key) <= 0:
+            raise SceneError(f"parameter '{key}' must be positive, got {getattr(scene, key)!r}")
+
+
+def validate(scene: Scene) -> None:
+    """Check a scene's values; raise :class:`SceneError` naming the culprit."""
+    if not scene.name.replace("-", "_").isidentifier():
+        raise SceneError(f"scene name {scene.name!r} must be a plain word")
+    if scene.solver not in SOLVERS:
+        raise SceneError(f"parameter 'solver' must be one of {SOLVERS}, got {scene.solver!r}")
+    if scene.solver == "twoPhaseEulerFoam" and len(scene.phases) != 1:
+        raise SceneError("parameter 'phases': twoPhaseEulerFoam takes exactly one solid"
+                         f" phase, got {len(scene.phases)}")
+    names = [p.name for p in scene.phases]
+    if len(set(names)) != len(names):
+        raise SceneError(f"parameter 'phases': phase names repeat: {names}")
+    total = sum(p.fraction for p in scene.phases)
+    if abs(total - 1.0) > 1e-9:
+        raise SceneError(f"parameter 'phases[].fraction' must add up to 1, got {total}")
+    if not 0.0 < scene.fill < 1.0:
+        raise SceneError(f"parameter 'fill' must lie strictly between 0 and 1, got {scene.fill!r}")
+    if scene.fill_definition not in FILL_DEFINITIONS:
+        raise SceneError(f"parameter 'fill_definition' must be one of {FILL_DEFINITIONS},"
+                         f" got {scene.fill_definition!r}")
+    if scene.fill_definition == "height" and scene.fill >= 0.5:
+        raise SceneError(f"parameter 'fill' by height must be below 0.5 (the axis) for a"
+                         f" segment bed, got {scene.fill!r}")
+    _positive(scene, "drum_diameter", "rpm", "gravity", "alpha_max", "end_time", "delta_t",
+              "max_co", "max_delta_t", "write_interval", "air_viscosity", "cells",
+              "n_procs", "n_outer_correctors", "n_correctors", "n_alpha_subcycles",
+              "monitor_interval", "mesh_ring_progression", "theta_initial", "max_nut")
+    if not 0.0 < scene.alpha_initial < scene.alpha_max < 1.0:
+        raise SceneError("parameters 'alpha_initial' < 'alpha_max' < 1 are required, got"
+                         f" {scene.alpha_initial} and {scene.alpha_max}")
+    if not 0.0 <= scene.alpha_min_friction < scene.alpha_max:
+        raise SceneError(f"parameter 'alpha_min_friction' must lie in [0, alpha_max), got"
+                         f" {scene.alpha_min_friction}")
+    if not 0.0 < scene.restitution <= 1.0:
+        raise SceneError(f"parameter 'restitution' must lie in (0, 1], got {scene.restitution}")
+    if not 0.0 < scene.friction_angle < 90.0:
+        raise SceneError(f"parameter 'friction_angle' is in degrees, in (0, 90), got"
+                         f" {scene.friction_angle}")
+    if scene.write_format not in ("ascii", "binary"):
+        raise SceneError(f"parameter 'write_format' must be ascii or binary, got"
+                         f" {scene.write_format!r}")
+    if scene.cells < 200:
+        raise SceneError(f"parameter 'cells' = {scene.cells} is too few for a drum (200 at least)")
+    nc, nr = scene.mesh_counts
+    # Radial cell size in the ring; the bed must span several of them.
+    dr = scene.drum_radius * (1.0 - 0.55) / nr
+    if scene.bed_depth / dr < MIN_CELLS_ACROSS_BED:
+        raise SceneError(
+            f"parameter 'cells' = {scene.cells} cannot resolve the bed: its depth"
+            f" {scene.bed_depth * 1e3:.1f} mm spans {scene.bed_depth / dr:.1f} cells,"
+            f" fewer than {MIN_CELLS_ACROSS_BED}")
+
+
+def load_table(path: Path = SCENES_FILE) -> dict[str, dict[str, Any]]:
+    """Read a scene table: ``{scene name: merged raw parameters}``."""
+    try:
+        with open(path, "rb") as fh:
+            table = tomllib.load(fh)
+    except FileNotFoundError:
+        raise SceneError(f"scene table {path} not found") from None
+    except tomllib.TOMLDecodeError as err:
+        raise SceneError(f"scene table {path}: {err}") from None
+    unknown = set(table) - {"defaults", "scenes"}
+    if unknown:
+        raise SceneError(f"scene table {path}: unknown table '{sorted(unknown)[0]}'"
+                         " (only [defaults] and [scenes.NAME])")
+    defaults = table.get("defaults", {})
+    return {name: {**defaults, **values} for name, values in table.get("scenes", {}).items()}
+
+
+def load_scene(name: str, path: Path = SCENES_FILE, **overrides: Any) -> Scene:
+    """The validated scene ``name`` of a table, with optional overrides."""
+    table = load_table(path)
+    if name not in table:
+        raise SceneError(f"no scene '{name}' in {path} (known: {', '.join(sorted(table))})")
+    return from_mapping(name, {**table[name], **overrides})

@@ -1,0 +1,168 @@
+"""The bed: its free surface, dynamic angle of repose, active layer and mass.
+
+Definitions (cell-centre fields, interpolated linearly on a Delaunay
+triangulation of the cell centres):
+
+free surface
+    On vertical lines across the drum, the highest point where the total
+    solids fraction falls through ``threshold`` (default half the packed
+    fraction, 0.3) going upwards.
+dynamic angle of repose
+    Slope of a least-squares line through the surface points whose x lies in
+    the central ``core`` share (default 60 %) of the surface's width, so the
+    curved ends at the wall are left out. Positive when the surface rises
+    towards +x, which a counter-clockwise drum gives.
+active-layer thickness
+    Along the inward normal of that line, through the middle of the surface:
+    the depth at which the solids velocity component along the surface
+    changes sign, from the downhill flow of the surface layer to the uphill
+    motion of the bed carried by the drum.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from matplotlib.tri import LinearTriInterpolator, Triangulation
+
+#: Total solids fraction taken as the free surface: about half the packed 0.6.
+SURFACE_THRESHOLD = 0.3
+
+
+class BedError(ValueError):
+    """No bed, or no surface, could be found in the fields."""
+
+
+@dataclass(frozen=True)
+class Surface:
+    """Free-surface points and the line fitted to their central part."""
+
+    x: np.ndarray
+    y: np.ndarray
+    fit_mask: np.ndarray
+    slope: float
+    intercept: float
+
+    @property
+    def angle(self) -> float:
+        """Dynamic angle of repose [degrees]."""
+        return float(np.degrees(np.arctan(self.slope)))
+
+    @property
+    def mid_point(self) -> np.ndarray:
+        """Point of the fitted line above the middle of the fitted range."""
+        xm = 0.5 * (self.x[self.fit_mask].min() + self.x[self.fit_mask].max())
+        return np.array([xm, self.intercept + self.slope * xm])
+
+    @property
+    def residual(self) -> float:
+        """RMS distance of the fitted points from the line [m]."""
+        xs, ys = self.x[self.fit_mask], self.y[self.fit_mask]
+        return float(np.sqrt(np.mean((ys - self.intercept - self.slope * xs) ** 2))
+                     / np.sqrt(1 + self.slope**2))
+
+
+class BedSampler:
+    """Linear interpolation of cell-centre fields, built once per mesh."""
+
+    def __init__(self, centres: np.ndarray, radius: float):
+        self.centres = np.asarray(centres, dtype=float)
+        self.radius = float(radius)
+        self.triangulation = Triangulation(self.centres[:, 0], self.centres[:, 1])
+
+    def sample(self, values: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Values at points (x, y); NaN outside the hull of the cell centres."""
+        interp = LinearTriInterpolator(self.triangulation, np.asarray(values, dtype=float))
+        return np.ma.filled(interp(x, y), np.nan)
+
+    def surface(self, solids: np.ndarray, threshold: float = SURFACE_THRESHOLD,
+                core: float = 0.6, n_lines: int = 81, n_points: int = 400) -> Surface:
+        """Find the free surface of a bed and fit its central part with a line.
+
+        Parameters
+        ----------
+        solids : ndarray (n,)
+            Total solids volume fraction per cell.
+        threshold : float
+            Solids fraction taken as the surface.
+        core : float
+            Share of the surface's x-extent, centred, used in the fit.
+        """
+        if np.nanmax(solids) < threshold:
+            raise BedError(f"no bed: the solids fraction never reaches {threshold}")
+        r = self.radius
+        xs = np.linspace(-0.98 * r, 0.98 * r, n_lines)
+        px, py = [], []
+        for x in xs:
+            half = np.sqrt(max(r * r - x * x, 0.0))
+            y = np.linspace(half * 0.995, -half * 0.995, n_points)   # top to bottom
+            a = self.sample(solids, np.full_like(y, x), y)
+            above = np.nan_to_num(a, nan=0.0) >= threshold
+            if not above.any():
+                continue
+            k = int(np.argmax(above))          # first sample in the bed, from the top
+            if k == 0:
+                continue                       # the column is full: no surface here
+            a0, a1 = a[k - 1], a[k]
+            w = (threshold - a0) / (a1 - a0) if a1 != a0 else 0.0
+            px.append(x)
+            py.append(y[k - 1] + w * (y[k] - y[k - 1]))
+        if len(px) < 5:
+            raise BedError("fewer than 5 surface points: no free surface found")
+        px, py = np.array(px), np.array(py)
+        lo, hi = px.min(), px.max()
+        centre, half_width = 0.5 * (lo + hi), 0.5 * core * (hi - lo)
+        mask = np.abs(px - centre) <= half_width
+        if mask.sum() < 3:
+            raise BedError("fewer than 3 surface points in the central part of the surface")
+        slope, intercept = np.polyfit(px[mask], py[mask], 1)
+        return Surface(px, py, mask, float(slope), float(intercept))
+
+    def active_layer(self, surface: Surface, velocity: np.ndarray, solids: np.ndarray,
+                     threshold: float = SURFACE_THRESHOLD, n_points: int = 400) -> float:
+        """Active-layer thickness at mid-chord [m] (see the module docstring).
+
+        Returns NaN when the velocity along the surface does not change sign
+        inside the bed (a bed in solid-body rotation, or a bed at rest).
+        """
+        tangent = np.array([1.0, surface.slope]) / np.hypot(1.0, surface.slope)
+        normal = np.array([tangent[1], -tangent[0]])          # pointing into the bed
+        p0 = surface.mid_point
+        depth = np.linspace(0.0, 2.0 * self.radius, n_points)
+        x, y = p0[0] + depth * normal[0], p0[1] + depth * normal[1]
+        inside = x * x + y * y < (0.995 * self.radius) ** 2
+        depth, x, y = depth[inside], x[inside], y[inside]
+        a = self.sample(solids, x, y)
+        ut = (self.sample(velocity[:, 0], x, y) * tangent[0]
+              + self.sample(velocity[:, 1], x, y) * tangent[1])
+        in_bed = np.nan_to_num(a) >= threshold
+        if not in_bed.any():
+            return float("nan")
+        first = int(np.argmax(in_bed))
+        d, u = depth[first:], ut[first:]
+        ok = np.isfinite(u)
+        d, u = d[ok], u[ok]
+        # Downhill (negative along the rising tangent) at the top, uphill below.
+        sign = np.sign(u)
+        change = np.nonzero((sign[:-1] < 0) & (sign[1:] >= 0))[0]
+        if len(change) == 0 or u[0] >= 0:
+            return float("nan")
+        k = change[0]
+        crossing = d[k] - u[k] * (d[k + 1] - d[k]) / (u[k + 1] - u[k])
+        return float(crossing - d[0] + _surface_offset(depth, a, threshold, first))
+
+
+def _surface_offset(depth: np.ndarray, a: np.ndarray, threshold: float, first: int) -> float:
+    """Distance from the sampled surface crossing to the first sample in the bed."""
+    if first == 0:
+        return 0.0
+    a0, a1 = np.nan_to_num(a[first - 1]), a[first]
+    w = (threshold - a0) / (a1 - a0) if a1 != a0 else 0.0
+    crossing = depth[first - 1] + w * (depth[first] - depth[first - 1])
+    return float(depth[first] - crossing)
+
+
+def solids_mass(alpha: np.ndarray, density: float, volumes: np.ndarray) -> float:
+    """Mass of one solid phase: sum of alpha rho V [kg]."""
+    return float(np.sum(alpha * density * volumes))

@@ -1,0 +1,200 @@
+"""Reading a drum case through foamlib: the plane mesh once, fields per time.
+
+A drum case is one cell thick, so each cell is a prism over one face of the
+``back`` patch; that face, seen in the x-y plane, is the cell's polygon.
+Fields are read with foamlib, in ASCII or binary, and a ``uniform`` value is
+broadcast to every cell.
+
+Examples
+--------
+>>> case = DrumCase("cases/monodisperse")          # doctest: +SKIP
+>>> t = case.times()[-1]                           # doctest: +SKIP
+>>> alpha = case.field("alpha.particles", t)       # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+from foamlib import FoamFile
+
+
+class CaseError(RuntimeError):
+    """The case, a time or a field is missing or unreadable."""
+
+
+@dataclass(frozen=True)
+class PlaneMesh:
+    """The drum's cells seen in the x-y plane.
+
+    Attributes
+    ----------
+    polygons : list of ndarray
+        Vertices (k, 2) of each cell's polygon [m], in cell order.
+    centres : ndarray (n, 2)
+        Polygon centroids [m].
+    areas : ndarray (n,)
+        Polygon areas [m2].
+    depth : float
+        Thickness of the single cell layer [m].
+    wall_points : ndarray (m, 2)
+        Vertices on the wall patch, for the drum outline.
+    """
+
+    polygons: list[np.ndarray]
+    centres: np.ndarray
+    areas: np.ndarray
+    depth: float
+    wall_points: np.ndarray
+
+    @property
+    def volumes(self) -> np.ndarray:
+        """Cell volumes [m3]."""
+        return self.areas * self.depth
+
+    @property
+    def n_cells(self) -> int:
+        return len(self.areas)
+
+
+def _boundary(mesh_dir: Path) -> dict[str, dict]:
+    raw = FoamFile(mesh_dir / "boundary")[None]
+    if isinstance(raw, dict):
+        return {k: dict(v) for k, v in raw.items()}
+    # foamlib gives a list of (name, dict) pairs for the boundary list
+    return {name: dict(entry) for name, entry in raw}
+
+
+def _faces(mesh_dir: Path) -> list[np.ndarray]:
+    raw = FoamFile(mesh_dir / "faces")[None]
+    if isinstance(raw, tuple) and len(raw) == 2:      # faceCompactList: offsets, labels
+        offsets, labels = (np.asarray(r) for r in raw)
+        return [labels[offsets[i]:offsets[i + 1]] for i in range(len(offsets) - 1)]
+    return [np.asarray(f) for f in raw]
+
+
+def read_plane_mesh(case: Path, patch: str = "back") -> PlaneMesh:
+    """Build the plane mesh of a one-cell-thick case from ``constant/polyMesh``."""
+    mesh_dir = Path(case) / "constant" / "polyMesh"
+    if not (mesh_dir / "owner").exists():
+        raise CaseError(f"{case}: no mesh in constant/polyMesh (run the case's Allrun -mesh)")
+    points = np.asarray(FoamFile(mesh_dir / "points")[None], dtype=float)
+    owner = np.asarray(FoamFile(mesh_dir / "owner")[None])
+    faces = _faces(mesh_dir)
+    bnd = _boundary(mesh_dir)
+    if patch not in bnd:
+        raise CaseError(f"{case}: no patch '{patch}' in the mesh (patches: {sorted(bnd)})")
+    start, n = int(bnd[patch]["startFace"]), int(bnd[patch]["nFaces"])
+    n_cells = int(owner.max()) + 1
+    if n != n_cells:
+        raise CaseError(f"{case}: patch '{patch}' has {n} faces for {n_cells} cells;"
+                        " not a one-cell-thick mesh")
+    polygons: list[np.ndarray] = [np.empty((0, 2))] * n_cells
+    for face in range(start, start + n):
+        polygons[owner[face]] = points[faces[face], :2]
+    xy = np.array([p for p in polygons], dtype=object)
+    areas = np.empty(n_cells)
+    centres = np.empty((n_cells, 2))
+    for i, poly in enumerate(xy):
+        x, y = poly[:, 0], poly[:, 1]
+        xn, yn = np.roll(x, -1), np.roll(y, -1)
+        cross = x * yn - xn * y
+        a = 0.5 * cross.sum()
+        areas[i] = abs(a)
+        centres[i] = [((x + xn) * cross).sum() / (6 * a), ((y + yn) * cross).sum() / (6 * a)]
+    depth = float(np.ptp(points[:, 2]))
+    wall = bnd.get("wall")
+    if wall is not None:
+        ws, wn = int(wall["startFace"]), int(wall["nFaces"])
+        ids = np.unique(np.concatenate([faces[f] for f in range(ws, ws + wn)]))
+        wall_points = points[ids, :2]
+    else:
+        wall_points = np.empty((0, 2))
+    return PlaneMesh(polygons=list(polygons), centres=centres, areas=areas, depth=depth,
+                     wall_points=wall_points)
+
+
+class DrumCase:
+    """A generated drum case on disk: its scene, mesh, times and fields."""
+
+    def __init__(self, path: Path | str):
+        self.path = Path(path).resolve()
+        if not self.path.is_dir():
+            raise CaseError(f"no case directory {self.path}")
+
+    @cached_property
+    def scene(self) -> dict:
+        """The case's ``scene.json`` (parameters and derived values)."""
+        p = self.path / "scene.json"
+        if not p.exists():
+            raise CaseError(f"{self.path}: no scene.json (not a generated drum case)")
+        return json.loads(p.read_text())
+
+    @property
+    def solid_phases(self) -> list[str]:
+        return [p["name"] for p in self.scene["phases"]]
+
+    @property
+    def densities(self) -> dict[str, float]:
+        return {p["name"]: float(p["density"]) for p in self.scene["phases"]}
+
+    @property
+    def period(self) -> float:
+        return 60.0 / float(self.scene["rpm"])
+
+    @cached_property
+    def mesh(self) -> PlaneMesh:
+        return read_plane_mesh(self.path)
+
+    def times(self, complete_for: tuple[str, ...] | None = None) -> list[float]:
+        """Written times, ascending, that hold every field in ``complete_for``.
+
+        A time the solver is still writing lacks some fields (or has empty
+        files), so listing only complete times lets a running case be read.
+        """
+        need = complete_for if complete_for is not None else tuple(
+            f"{f}.{p}" for p in self.solid_phases for f in ("alpha", "U"))
+        out = []
+        for child in self.path.iterdir():
+            try:
+                t = float(child.name)
+            except ValueError:
+                continue
+            if child.is_dir() and all((child / f).is_file() and (child / f).stat().st_size > 0
+                                      for f in need):
+                out.append((t, child.name))
+        out.sort()
+        self._time_names = {t: name for t, name in out}
+        return [t for t, _ in out]
+
+    def _time_dir(self, time: float) -> Path:
+        names = getattr(self, "_time_names", None)
+        if names is None or time not in names:
+            self.times(complete_for=())
+            names = self._time_names
+        if time not in names:
+            raise CaseError(f"{self.path}: no written time {time:g}")
+        return self.path / names[time]
+
+    def field(self, name: str, time: float) -> np.ndarray:
+        """Internal values of a field at a written time: (n,) or (n, 3)."""
+        path = self._time_dir(time) / name
+        if not path.exists():
+            raise CaseError(f"{self.path}: field '{name}' missing at t = {time:g}")
+        try:
+            value = FoamFile(path)["internalField"]
+        except Exception as err:   # foamlib raises several parse errors
+            raise CaseError(f"{path}: cannot read field '{name}': {err}") from err
+        arr = np.asarray(value, dtype=float)
+        n = self.mesh.n_cells
+        if arr.ndim == 0:
+            return np.full(n, float(arr))
+        if arr.ndim == 1 and arr.shape[0] == 3 and n != 3:
+            return np.tile(arr, (n, 1))
+        if arr.shape[0] != n:
+            raise CaseError(f"{path}: {arr.shape[0]} values for {n} cells")
+        return arr

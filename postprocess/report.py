@@ -1,0 +1,151 @@
+"""Per-time bed measures of a case, written as CSV and PNG under postProcessing/.
+
+Columns of ``postProcessing/bed.csv``:
+
+time, revolutions
+    written time [s] and time / period
+angle_deg, surface_rms_mm
+    dynamic angle of repose and the RMS distance of the fitted surface
+    points from their line (see :mod:`postprocess.bed`)
+active_layer_mm
+    active-layer thickness at mid-chord
+mass_<phase>, mass_drift_<phase>
+    solids mass [kg] and its change relative to the first time
+max_solids
+    largest total solids fraction in a cell
+air_max, air_freeboard_max, air_bed_mean, solids_bed_mean [m/s]
+    largest |U.air| anywhere, largest |U.air| where the solids fraction is
+    below 0.01, and the solids-volume-weighted means of |U.air| and |U| of
+    the solids in the bed (solids fraction above the surface threshold)
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from postprocess.bed import SURFACE_THRESHOLD, BedError, BedSampler, solids_mass
+from postprocess.io import DrumCase
+from postprocess.maps import select_times, time_series_plot, volume_fraction_map
+
+FREEBOARD = 0.01
+
+
+@dataclass
+class BedRow:
+    time: float
+    revolutions: float
+    angle_deg: float
+    surface_rms_mm: float
+    active_layer_mm: float
+    max_solids: float
+    air_max: float
+    air_freeboard_max: float
+    air_bed_mean: float
+    solids_bed_mean: float
+    masses: dict[str, float]
+
+
+def measure(case: DrumCase, sampler: BedSampler, time: float) -> tuple[BedRow, object]:
+    """All bed measures at one written time (fields read once)."""
+    mesh = case.mesh
+    alphas = {p: case.field(f"alpha.{p}", time) for p in case.solid_phases}
+    solids = sum(alphas.values())
+    u_solid = sum(alphas[p][:, None] * case.field(f"U.{p}", time) for p in alphas)
+    u_solid = u_solid / np.maximum(solids, 1e-12)[:, None]
+    u_air = case.field("U.air", time)
+    air_speed = np.linalg.norm(u_air, axis=1)
+    bed = solids >= SURFACE_THRESHOLD
+    free = solids < FREEBOARD
+    w = solids * mesh.volumes
+    try:
+        surface = sampler.surface(solids)
+        angle, rms = surface.angle, surface.residual * 1e3
+        layer = sampler.active_layer(surface, u_solid, solids) * 1e3
+    except BedError:
+        surface, angle, rms, layer = None, math.nan, math.nan, math.nan
+    row = BedRow(
+        time=time, revolutions=time / case.period, angle_deg=angle, surface_rms_mm=rms,
+        active_layer_mm=layer, max_solids=float(solids.max()),
+        air_max=float(air_speed.max()),
+        air_freeboard_max=float(air_speed[free].max()) if free.any() else math.nan,
+        air_bed_mean=float(np.sum(w[bed] * air_speed[bed]) / np.sum(w[bed])) if bed.any() else math.nan,
+        solids_bed_mean=float(np.sum(w[bed] * np.linalg.norm(u_solid[bed], axis=1)) / np.sum(w[bed]))
+        if bed.any() else math.nan,
+        masses={p: solids_mass(a, case.densities[p], mesh.volumes) for p, a in alphas.items()},
+    )
+    return row, (alphas, surface)
+
+
+def write_csv(path: Path, rows: list[BedRow]) -> Path:
+    """Write the rows, with mass drift relative to the first row."""
+    phases = list(rows[0].masses) if rows else []
+    m0 = rows[0].masses if rows else {}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as fh:
+        out = csv.writer(fh)
+        out.writerow(["time", "revolutions", "angle_deg", "surface_rms_mm", "active_layer_mm",
+                      *[f"mass_{p}" for p in phases], *[f"mass_drift_{p}" for p in phases],
+                      "max_solids", "air_max", "air_freeboard_max", "air_bed_mean",
+                      "solids_bed_mean"])
+        for r in rows:
+            out.writerow([f"{r.time:.6g}", f"{r.revolutions:.5f}", f"{r.angle_deg:.3f}",
+                          f"{r.surface_rms_mm:.3f}", f"{r.active_layer_mm:.2f}",
+                          *[f"{r.masses[p]:.9g}" for p in phases],
+                          *[f"{(r.masses[p] - m0[p]) / m0[p]:.3e}" for p in phases],
+                          f"{r.max_solids:.5f}", f"{r.air_max:.4g}", f"{r.air_freeboard_max:.4g}",
+                          f"{r.air_bed_mean:.4g}", f"{r.solids_bed_mean:.4g}"])
+    return path
+
+
+def report(case_path: Path, map_every: float = 0.5, maps: bool = True,
+           out=None) -> list[BedRow]:
+    """Measure every complete written time of a case and write CSV and PNGs.
+
+    Writes ``postProcessing/bed.csv``, ``postProcessing/bed.png`` and
+    ``postProcessing/maps/alpha_<time>.png`` (every ``map_every`` revolutions
+    and the last time). Returns the rows.
+    """
+    case = DrumCase(case_path)
+    times = case.times()
+    if not times:
+        raise BedError(f"{case.path}: no complete written time to post-process")
+    sampler = BedSampler(case.mesh.centres, case.scene["drum_diameter"] / 2)
+    map_times = set(select_times(times, case.period, map_every)) if maps else set()
+    rows = []
+    pp = case.path / "postProcessing"
+    for i, t in enumerate(times):
+        row, (alphas, surface) = measure(case, sampler, t)
+        rows.append(row)
+        if out is not None:
+            print(f"  [{i + 1}/{len(times)}] t = {t:8.3f} s  rev {row.revolutions:5.2f}"
+                  f"  angle {row.angle_deg:6.2f} deg  layer {row.active_layer_mm:6.1f} mm"
+                  f"  max solids {row.max_solids:.3f}  air max {row.air_max:.3f} m/s",
+                  file=out, flush=True)
+        if t in map_times:
+            line = None
+            if surface is not None:
+                xs = surface.x[surface.fit_mask]
+                line = (xs, surface.intercept + surface.slope * xs)
+            fields = {f"alpha.{p}": a for p, a in alphas.items()}
+            if len(alphas) > 1:
+                fields["total solids"] = sum(alphas.values())
+            volume_fraction_map(pp / "maps" / f"alpha_{t:09.3f}.png", case.mesh, fields,
+                                float(case.scene["alpha_max"]), case.scene["drum_diameter"] / 2,
+                                t, case.period, scene=case.scene["name"], surface=line)
+    write_csv(pp / "bed.csv", rows)
+    x = np.array([r.revolutions for r in rows])
+    m0 = rows[0].masses
+    series = {
+        "angle of repose [deg]": np.array([r.angle_deg for r in rows]),
+        "active layer [mm]": np.array([r.active_layer_mm for r in rows]),
+        "max total solids": np.array([r.max_solids for r in rows]),
+        "air speed max / freeboard max [m/s]": np.array([r.air_max for r in rows]),
+        "solids mass drift": np.array([sum(r.masses.values()) / sum(m0.values()) - 1 for r in rows]),
+    }
+    time_series_plot(pp / "bed.png", x, series, "revolutions", title=case.scene["name"])
+    return rows
