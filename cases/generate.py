@@ -38,7 +38,7 @@ def _foam(value: Any) -> str:
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
-        return repr(value)
+        return f"{value:.12g}"
     return str(value)
 
 
@@ -59,8 +59,8 @@ def scene_values(scene: Scene) -> dict[str, str]:
         mesh_nc=str(nc),
         mesh_nr=str(nr),
         mesh_cells=str(cell_count(nc, nr)),
-        bed_box_min=f"{-2 * r!r} {-2 * r!r} -1",
-        bed_box_max=f"{2 * r!r} {bed_top!r} 1",
+        bed_box_min=f"{_foam(-2 * r)} {_foam(-2 * r)} -1",
+        bed_box_max=f"{_foam(2 * r)} {_foam(bed_top)} 1",
         alpha_air_bed=_foam(1.0 - scene.alpha_initial),
         solid_alpha_fields=" ".join(f"alpha.{p.name}" for p in solids),
         solid_theta_fields=" ".join(f"Theta.{p.name}" for p in solids),

@@ -22,6 +22,7 @@ SCENES_FILE = Path(__file__).with_name("scenes.toml")
 
 SOLVERS = ("twoPhaseEulerFoam",)
 FILL_DEFINITIONS = ("height", "volume")
+AIR_EQUATIONS_OF_STATE = ("adiabaticPerfectFluid", "perfectGas")
 #: Cells across the bed depth below which the bed is not resolved.
 MIN_CELLS_ACROSS_BED = 4
 
@@ -88,6 +89,7 @@ class Scene:
     friction_alpha_delta_min: float = 0.05
     max_nut: float = 1000.0
     air_viscosity: float = 1.84e-5
+    air_equation_of_state: str = "adiabaticPerfectFluid"
     # numerics
     end_time: float = 90.0
     delta_t: float = 1e-3
@@ -305,6 +307,9 @@ def validate(scene: Scene) -> None:
     if not 0.0 < scene.friction_angle < 90.0:
         raise SceneError(f"parameter 'friction_angle' is in degrees, in (0, 90), got"
                          f" {scene.friction_angle}")
+    if scene.air_equation_of_state not in AIR_EQUATIONS_OF_STATE:
+        raise SceneError(f"parameter 'air_equation_of_state' must be one of"
+                         f" {AIR_EQUATIONS_OF_STATE}, got {scene.air_equation_of_state!r}")
     if scene.write_format not in ("ascii", "binary"):
         raise SceneError(f"parameter 'write_format' must be ascii or binary, got"
                          f" {scene.write_format!r}")

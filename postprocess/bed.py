@@ -24,7 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from matplotlib.tri import LinearTriInterpolator, Triangulation
+from matplotlib.tri import LinearTriInterpolator, TriAnalyzer, Triangulation
 
 #: Total solids fraction taken as the free surface: about half the packed 0.6.
 SURFACE_THRESHOLD = 0.3
@@ -69,7 +69,15 @@ class BedSampler:
     def __init__(self, centres: np.ndarray, radius: float):
         self.centres = np.asarray(centres, dtype=float)
         self.radius = float(radius)
-        self.triangulation = Triangulation(self.centres[:, 0], self.centres[:, 1])
+        # Regular lattices (the O-grid's core) make co-circular points whose
+        # Delaunay triangles the point locator rejects; a fixed jitter far
+        # below the cell size breaks the ties, and flat hull triangles are
+        # masked.
+        jitter = np.random.default_rng(0).uniform(-1e-6, 1e-6, self.centres.shape) * self.radius
+        xy = self.centres + jitter
+        tri = Triangulation(xy[:, 0], xy[:, 1])
+        tri.set_mask(TriAnalyzer(tri).get_flat_tri_mask(min_circle_ratio=0.01))
+        self.triangulation = tri
 
     def sample(self, values: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Values at points (x, y); NaN outside the hull of the cell centres."""

@@ -1,0 +1,42 @@
+"""Shared fixtures: the OpenFOAM environment check and generated coarse cases."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def have_openfoam() -> bool:
+    return shutil.which("gmshToFoam") is not None and shutil.which("twoPhaseEulerFoam") is not None
+
+
+requires_openfoam = pytest.mark.skipif(
+    not have_openfoam(), reason="OpenFOAM environment missing: run ./Alltest (sources scripts/env.sh)")
+
+
+def run(cmd: list[str], cwd: Path, log: str) -> subprocess.CompletedProcess:
+    """Run a command in a case, output to log.<name>; fail the test with its tail."""
+    with open(cwd / f"log.{log}", "w") as fh:
+        proc = subprocess.run(cmd, cwd=cwd, stdout=fh, stderr=subprocess.STDOUT)
+    if proc.returncode != 0:
+        tail = (cwd / f"log.{log}").read_text().splitlines()[-25:]
+        pytest.fail(f"{' '.join(cmd)} failed in {cwd}:\n" + "\n".join(tail))
+    return proc
+
+
+@pytest.fixture(scope="session")
+def coarse_case(tmp_path_factory) -> Path:
+    """The monodisperse scene on the coarse mesh, meshed and initialised (not run)."""
+    from cases.generate import generate
+    from cases.scene import load_scene
+
+    case = tmp_path_factory.mktemp("coarse") / "monodisperse"
+    scene = load_scene("monodisperse", cells=1400, end_time=0.3, write_interval=0.1)
+    generate(scene, case)
+    run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+    return case

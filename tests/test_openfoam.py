@@ -1,0 +1,136 @@
+"""Short, coarse OpenFOAM runs of the generated drum with the rebuilt solver."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+
+import numpy as np
+import pytest
+from foamlib import FoamFile
+
+from cases.generate import generate
+from cases.run import run_case
+from cases.scene import load_scene
+from postprocess.io import DrumCase, _boundary, _faces
+
+from conftest import requires_openfoam, run
+
+pytestmark = [requires_openfoam, pytest.mark.openfoam]
+
+
+def test_solver_is_the_safe_flag_rebuild():
+    path = shutil.which("twoPhaseEulerFoam")
+    assert path is not None and not path.startswith("/usr/bin"), path
+
+
+def test_empty_closed_drum_at_rest_stays_at_rest(coarse_case, tmp_path):
+    """A miscompiled solver shows here: spurious m/s velocities in a still drum."""
+    case = tmp_path / "empty"
+    shutil.copytree(coarse_case, case, ignore=shutil.ignore_patterns("log.*", "postProcessing"))
+    with FoamFile(case / "0" / "alpha.particles") as f:
+        f["internalField"] = 0.0
+    with FoamFile(case / "0" / "alpha.air") as f:
+        f["internalField"] = 1.0
+    for name in ("U.air", "U.particles"):
+        with FoamFile(case / "0" / name) as f:
+            f["boundaryField"]["wall"]["omega"] = 0.0
+    with FoamFile(case / "system" / "controlDict") as f:
+        f["adjustTimeStep"] = False
+        f["deltaT"] = 1e-3
+        f["endTime"] = 0.01
+        f["writeInterval"] = 0.01
+    run(["twoPhaseEulerFoam"], case, "twoPhaseEulerFoam")
+    c = DrumCase(case)
+    t = c.times()[-1]
+    assert t == pytest.approx(0.01)
+    # U.particles is the settling velocity of a phase that is not there
+    # (alpha = 0); the air is what must stay still.
+    assert np.isfinite(c.field("U.particles", t)).all()
+    u = c.field("U.air", t)
+    assert np.isfinite(u).all()
+    assert np.abs(u).max() < 1e-3, f"U.air: max |U| = {np.abs(u).max()}"
+
+
+@pytest.fixture(scope="module")
+def short_run(coarse_case):
+    """The coarse monodisperse case run for 0.3 s (written every 0.1 s)."""
+    assert run_case(coarse_case, progress_every=30) == 0
+    return coarse_case
+
+
+def _wall_face_centres(case) -> np.ndarray:
+    mesh_dir = case / "constant" / "polyMesh"
+    points = np.asarray(FoamFile(mesh_dir / "points")[None])
+    faces = _faces(mesh_dir)
+    wall = _boundary(mesh_dir)["wall"]
+    start, n = int(wall["startFace"]), int(wall["nFaces"])
+    return np.array([points[faces[f]].mean(axis=0) for f in range(start, start + n)])
+
+
+def test_short_run_is_bounded_and_conserves_mass(short_run):
+    c = DrumCase(short_run)
+    scene = c.scene
+    times = c.times()
+    assert times == pytest.approx([0.0, 0.1, 0.2, 0.3])
+    m0 = None
+    for t in times:
+        alpha = c.field("alpha.particles", t)
+        assert np.isfinite(alpha).all()
+        assert alpha.min() >= -1e-6
+        assert alpha.max() <= scene["alpha_max"] + 1e-3
+        for name in ("U.particles", "U.air", "Theta.particles", "p"):
+            assert np.isfinite(c.field(name, t)).all(), name
+        assert (c.field("Theta.particles", t) >= 0).all()
+        mass = float(np.sum(alpha * c.mesh.volumes))
+        m0 = mass if m0 is None else m0
+        assert abs(mass - m0) / m0 < 1e-6, f"solids mass drift {(mass - m0) / m0:.2e} at t={t}"
+    status = json.loads((short_run / "postProcessing" / "run_status.json").read_text())
+    assert status["status"] == "finished"
+
+
+def test_wall_moves_with_the_drum(short_run):
+    c = DrumCase(short_run)
+    omega = c.scene["derived"]["omega"]
+    centres = _wall_face_centres(short_run)
+    expected = np.column_stack([-omega * centres[:, 1], omega * centres[:, 0],
+                                np.zeros(len(centres))])
+    for name in ("U.particles", "U.air"):
+        wall = FoamFile(short_run / "0.3" / name)["boundaryField"]["wall"]["value"]
+        assert np.asarray(wall) == pytest.approx(expected, abs=1e-9)
+
+
+def test_run_resumes_from_latest_time(short_run):
+    assert run_case(short_run, end_time=0.4, progress_every=30) == 0
+    log = (short_run / "log.twoPhaseEulerFoam").read_text()
+    assert "resumed from t = 0.3" in log
+    assert log.count("Starting time loop") == 2
+    assert DrumCase(short_run).times()[-1] == pytest.approx(0.4)
+
+
+def test_report_writes_csv_maps_and_plot(short_run):
+    from postprocess.cli import main as drum_post
+
+    assert drum_post(["report", str(short_run)]) == 0
+    pp = short_run / "postProcessing"
+    rows = (pp / "bed.csv").read_text().splitlines()
+    assert len(rows) == 1 + len(DrumCase(short_run).times())
+    assert (pp / "bed.png").stat().st_size > 0
+    assert list((pp / "maps").glob("alpha_*.png"))
+
+
+def test_diverging_run_stops_with_a_clear_message(coarse_case, tmp_path, capsys):
+    case = tmp_path / "diverge"
+    scene = load_scene("monodisperse", cells=1400, adjust_time_step=False, delta_t=0.2,
+                       end_time=20.0, write_interval=0.2)
+    generate(scene, case)
+    # reuse the coarse mesh and initial fields
+    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+    shutil.copytree(coarse_case / "0", case / "0")
+    assert run_case(case, progress_every=30) == 1
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    assert status["status"] in ("diverged", "failed")
+    assert "t = " in status["message"]
+    assert "DIVERGED" in capsys.readouterr().err or status["status"] == "failed"
+    assert (case / "0" / "alpha.particles").exists()

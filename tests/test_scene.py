@@ -1,0 +1,105 @@
+"""Scene table, validation of bad input, and what the generator writes."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import pytest
+from foamlib import FoamFile
+
+from cases.generate import generate, main as drum_case
+from cases.scene import SceneError, load_scene, load_table
+
+
+def test_every_scene_of_the_table_is_valid():
+    table = load_table()
+    assert "monodisperse" in table
+    for name in table:
+        load_scene(name)
+
+
+@pytest.mark.parametrize("override, names", [
+    ({"fill": 0.0}, "'fill'"),
+    ({"fill": 1.2}, "'fill'"),
+    ({"fill": -0.1}, "'fill'"),
+    ({"rpm": 0.0}, "'rpm'"),
+    ({"rpm": -2.0}, "'rpm'"),
+    ({"drum_diameter": -0.4}, "'drum_diameter'"),
+    ({"phases": [{"name": "p", "diameter": -1e-3, "density": 3000.0}]}, "'phases[0].diameter'"),
+    ({"phases": [{"name": "p", "diameter": 1e-3, "density": 0.0}]}, "'phases[0].density'"),
+    ({"phases": [{"name": "p", "diameter": 1e-3}]}, "'phases[0].density'"),
+    ({"phases": [{"name": "p", "diameter": 1e-3, "density": 1.0, "colour": 1}]}, "'phases[0].colour'"),
+    ({"cells": 300}, "'cells'"),
+    ({"cells": 5500.5}, "'cells'"),
+    ({"fil": 0.2}, "'fil'"),
+    ({"fill_definition": "weight"}, "'fill_definition'"),
+    ({"restitution": 1.5}, "'restitution'"),
+    ({"alpha_initial": 0.7}, "'alpha_initial'"),
+])
+def test_bad_input_names_the_parameter(override, names):
+    with pytest.raises(SceneError, match=re.escape(names)):
+        load_scene("monodisperse", **override)
+
+
+def test_fill_definitions():
+    by_height = load_scene("monodisperse", fill=0.15)
+    assert by_height.bed_depth == pytest.approx(0.06)
+    by_volume = load_scene("monodisperse", fill=0.15, fill_definition="volume")
+    assert by_volume.fill_area_fraction == pytest.approx(0.15, rel=1e-9)
+    half = load_scene("monodisperse", fill=0.5, fill_definition="volume")
+    assert half.bed_depth == pytest.approx(half.drum_radius, rel=1e-9)
+
+
+def test_generated_dictionaries_carry_the_scene_values(tmp_path):
+    scene = load_scene("monodisperse", rpm=3.0, restitution=0.8, fill=0.2)
+    case = generate(scene, tmp_path / "c")
+    phase = scene.phases[0]
+    props = FoamFile(case / "constant" / "phaseProperties")
+    assert props["phases"] == [phase.name, "air"]
+    assert props[phase.name]["constantCoeffs"]["d"] == pytest.approx(phase.diameter)
+    assert props[phase.name]["alphaMax"] == pytest.approx(scene.alpha_max)
+    assert props["drag"][0][1]["type"] == "GidaspowErgunWenYu"
+    thermo = FoamFile(case / "constant" / f"thermophysicalProperties.{phase.name}")
+    assert thermo["mixture"]["equationOfState"]["rho"] == pytest.approx(phase.density)
+    assert FoamFile(case / "constant" / "thermophysicalProperties.air")["thermoType"][
+        "equationOfState"] == "adiabaticPerfectFluid"
+    kt = FoamFile(case / "constant" / f"turbulenceProperties.{phase.name}")["RAS"]
+    assert kt["RASModel"] == "kineticTheory"
+    coeffs = kt["kineticTheoryCoeffs"]
+    assert coeffs["equilibrium"] is False
+    assert coeffs["e"] == pytest.approx(0.8)
+    assert coeffs["frictionalStressModel"] == "JohnsonJacksonSchaeffer"
+    for field in (f"U.{phase.name}", "U.air"):
+        wall = FoamFile(case / "0.orig" / field)["boundaryField"]["wall"]
+        assert wall["type"] == "rotatingWallVelocity"
+        assert wall["omega"] == pytest.approx(3.0 * 2 * math.pi / 60)
+    g = FoamFile(case / "constant" / "g")["value"]
+    assert list(g) == pytest.approx([0, -9.81, 0])
+    fv = FoamFile(case / "system" / "fvSolution")["PIMPLE"]
+    assert fv["pRefValue"] == pytest.approx(1e5)
+    box = FoamFile(case / "system" / "setFieldsDict")["regions"][0][1]["box"]
+    assert box[1][1] == pytest.approx(-0.2 + 0.2 * 0.4)
+    assert (case / "Allrun").stat().st_mode & 0o111
+    assert (case / "drum.geo").exists()
+
+
+def test_generator_refuses_to_overwrite_results(tmp_path):
+    scene = load_scene("monodisperse")
+    case = generate(scene, tmp_path / "c")
+    with pytest.raises(SceneError, match="--force"):
+        generate(scene, case)
+    generate(scene, case, force=True)
+    (case / "1.5").mkdir()
+    (case / "1.5" / "alpha.particles").write_text("x")
+    with pytest.raises(SceneError, match="results"):
+        generate(scene, case, force=True)
+    assert (case / "1.5" / "alpha.particles").read_text() == "x"
+
+
+def test_cli_reports_bad_input_without_writing(tmp_path, capsys):
+    out = tmp_path / "never"
+    assert drum_case(["generate", "monodisperse", "-o", str(out), "--set", "fill=1.2"]) == 2
+    assert "'fill'" in capsys.readouterr().err
+    assert not out.exists()
