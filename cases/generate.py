@@ -61,6 +61,7 @@ def scene_values(scene: Scene) -> dict[str, str]:
         mesh_cells=str(cell_count(nc, nr)),
         bed_box_min=f"{_foam(-2 * r)} {_foam(-2 * r)} -1",
         bed_box_max=f"{_foam(2 * r)} {_foam(bed_top)} 1",
+        h_ref=_foam(bed_top),
         alpha_air_bed=_foam(1.0 - scene.alpha_initial),
         solid_alpha_fields=" ".join(f"alpha.{p.name}" for p in solids),
         solid_theta_fields=" ".join(f"Theta.{p.name}" for p in solids),

@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""Benchmark: wall seconds per revolution for fixed and adjustable time steps.
+
+Runs the same scene from the same initial state for a short simulated
+interval with each time-step setting, on one core, and prints (and writes as
+CSV) wall seconds per simulated revolution, steps, mean time step, and the
+health of the run (status, solids mass drift, largest solids fraction).
+
+Usage::
+
+    python scripts/bench_timestep.py [--scene monodisperse] [--cells 5500]
+        [--sim-time 3] [-o docs/results/timestep_bench.csv]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from cases.generate import generate
+from cases.run import run_case
+from cases.scene import load_scene
+from postprocess.io import DrumCase
+
+#: name -> scene overrides
+VARIANTS: dict[str, dict] = {
+    "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
+    "maxCo 0.5": {"adjust_time_step": True, "max_co": 0.5, "max_delta_t": 5e-3},
+    "maxCo 1": {"adjust_time_step": True, "max_co": 1.0, "max_delta_t": 5e-3},
+    "maxCo 2": {"adjust_time_step": True, "max_co": 2.0, "max_delta_t": 1e-2},
+}
+
+
+def bench(scene_name: str, cells: int, sim_time: float, workdir: Path,
+          variants: dict[str, dict] = VARIANTS) -> list[dict]:
+    """Run every variant; return one row per variant."""
+    rows = []
+    base = None
+    for name, overrides in variants.items():
+        scene = load_scene(scene_name, cells=cells, end_time=sim_time,
+                           write_interval=sim_time / 2, **overrides)
+        case = workdir / name.replace(" ", "_").replace("(", "").replace(")", "")
+        generate(scene, case)
+        if base is None:
+            import subprocess
+            subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
+            base = case
+        else:
+            shutil.copytree(base / "constant" / "polyMesh", case / "constant" / "polyMesh")
+            shutil.copytree(base / "0", case / "0")
+        rc = run_case(case, progress_every=60, out=io.StringIO())
+        status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+        c = DrumCase(case)
+        times = c.times()
+        masses = [sum(float(np.sum(c.field(f"alpha.{p}", t) * c.mesh.volumes))
+                      for p in c.solid_phases) for t in times]
+        max_solids = max(float(sum(c.field(f"alpha.{p}", t) for p in c.solid_phases).max())
+                         for t in times)
+        sim = status["sim_seconds_total"]
+        rows.append({
+            "variant": name, "cells": c.mesh.n_cells, "status": status["status"] if rc == 0
+            else f"{status['status']}: {status['message']}",
+            "sim_time_s": sim, "steps": status["steps"],
+            "mean_dt_s": sim / status["steps"] if status["steps"] else float("nan"),
+            "wall_s": status["wall_seconds_total"],
+            "wall_s_per_rev": status["wall_seconds_total"] / sim * scene.period if sim else float("nan"),
+            "mass_drift": (masses[-1] - masses[0]) / masses[0],
+            "max_solids": max_solids,
+        })
+    ref = rows[0]["wall_s_per_rev"]
+    for r in rows:
+        r["speed_up_vs_fixed"] = ref / r["wall_s_per_rev"]
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scene", default="monodisperse")
+    parser.add_argument("--cells", type=int, default=5500)
+    parser.add_argument("--sim-time", type=float, default=3.0, help="simulated seconds per variant")
+    parser.add_argument("-o", "--output", type=Path)
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory(prefix="bench_dt_") as tmp:
+        rows = bench(args.scene, args.cells, args.sim_time, Path(tmp))
+    keys = list(rows[0])
+    print(" | ".join(keys))
+    for r in rows:
+        print(" | ".join(f"{r[k]:.4g}" if isinstance(r[k], float) else str(r[k]) for k in keys))
+    if args.output:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        with open(args.output, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=keys)
+            w.writeheader()
+            w.writerows(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
