@@ -191,6 +191,13 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
               f" ({target / scene.period:.2f} rev), log in {log_path.name}", file=out, flush=True)
         proc = subprocess.Popen(cmd, cwd=case, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 text=True, bufsize=1, start_new_session=True)
+        # The solver runs in its own session (so a terminal's Ctrl-C reaches
+        # only this driver, which then stops it cleanly); a SIGTERM or SIGHUP
+        # sent to the driver must not leave it running unattended either.
+        def _forward(signum, _frame):
+            raise KeyboardInterrupt
+        previous_handlers = {sig: signal.signal(sig, _forward)
+                             for sig in (signal.SIGTERM, signal.SIGHUP)}
         dt = math.nan
         try:
             assert proc.stdout is not None
@@ -212,12 +219,15 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                     os.killpg(proc.pid, signal.SIGTERM)
                     break
                 now = time.monotonic()
-                if now - last_print >= progress_every:
+                if status.steps and now - last_print >= progress_every:
                     last_print = now
                     _progress(status, now - t0, dt, out)
         except KeyboardInterrupt:
             os.killpg(proc.pid, signal.SIGTERM)
-            status.status, status.message = "interrupted", "stopped by the user"
+            status.status, status.message = "interrupted", "stopped by a signal"
+        finally:
+            for sig, handler in previous_handlers.items():
+                signal.signal(sig, handler)
         rc = proc.wait()
     status.wall_seconds = time.monotonic() - t0
     status.wall_seconds_total += status.wall_seconds

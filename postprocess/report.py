@@ -17,6 +17,9 @@ air_max, air_freeboard_max, air_bed_mean, solids_bed_mean [m/s]
     largest |U.air| anywhere, largest |U.air| where the solids fraction is
     below 0.01, and the solids-volume-weighted means of |U.air| and |U| of
     the solids in the bed (solids fraction above the surface threshold)
+dilute_solids_share, dilute_solids_speed
+    share of the solids volume in dilute cells (1e-4 < solids < 0.05), the
+    "dust" over the bed that drags the air along, and its mean speed [m/s]
 """
 
 from __future__ import annotations
@@ -33,6 +36,8 @@ from postprocess.io import DrumCase
 from postprocess.maps import select_times, time_series_plot, volume_fraction_map
 
 FREEBOARD = 0.01
+#: Solids fraction below which a cell counts as dilute "dust" over the bed.
+DILUTE = 0.05
 
 
 @dataclass
@@ -47,6 +52,8 @@ class BedRow:
     air_freeboard_max: float
     air_bed_mean: float
     solids_bed_mean: float
+    dilute_solids_share: float
+    dilute_solids_speed: float
     masses: dict[str, float]
 
 
@@ -61,6 +68,7 @@ def measure(case: DrumCase, sampler: BedSampler, time: float) -> tuple[BedRow, o
     air_speed = np.linalg.norm(u_air, axis=1)
     bed = solids >= SURFACE_THRESHOLD
     free = solids < FREEBOARD
+    dilute = (solids > 1e-4) & (solids < DILUTE)
     w = solids * mesh.volumes
     try:
         surface = sampler.surface(solids)
@@ -76,6 +84,9 @@ def measure(case: DrumCase, sampler: BedSampler, time: float) -> tuple[BedRow, o
         air_bed_mean=float(np.sum(w[bed] * air_speed[bed]) / np.sum(w[bed])) if bed.any() else math.nan,
         solids_bed_mean=float(np.sum(w[bed] * np.linalg.norm(u_solid[bed], axis=1)) / np.sum(w[bed]))
         if bed.any() else math.nan,
+        dilute_solids_share=float(np.sum(w[dilute]) / np.sum(w)) if np.sum(w) > 0 else math.nan,
+        dilute_solids_speed=float(np.sum(w[dilute] * np.linalg.norm(u_solid[dilute], axis=1))
+                                  / np.sum(w[dilute])) if np.sum(w[dilute]) > 0 else math.nan,
         masses={p: solids_mass(a, case.densities[p], mesh.volumes) for p, a in alphas.items()},
     )
     return row, (alphas, surface)
@@ -91,14 +102,15 @@ def write_csv(path: Path, rows: list[BedRow]) -> Path:
         out.writerow(["time", "revolutions", "angle_deg", "surface_rms_mm", "active_layer_mm",
                       *[f"mass_{p}" for p in phases], *[f"mass_drift_{p}" for p in phases],
                       "max_solids", "air_max", "air_freeboard_max", "air_bed_mean",
-                      "solids_bed_mean"])
+                      "solids_bed_mean", "dilute_solids_share", "dilute_solids_speed"])
         for r in rows:
             out.writerow([f"{r.time:.6g}", f"{r.revolutions:.5f}", f"{r.angle_deg:.3f}",
                           f"{r.surface_rms_mm:.3f}", f"{r.active_layer_mm:.2f}",
                           *[f"{r.masses[p]:.9g}" for p in phases],
                           *[f"{(r.masses[p] - m0[p]) / m0[p]:.3e}" for p in phases],
                           f"{r.max_solids:.5f}", f"{r.air_max:.4g}", f"{r.air_freeboard_max:.4g}",
-                          f"{r.air_bed_mean:.4g}", f"{r.solids_bed_mean:.4g}"])
+                          f"{r.air_bed_mean:.4g}", f"{r.solids_bed_mean:.4g}",
+                          f"{r.dilute_solids_share:.3e}", f"{r.dilute_solids_speed:.4g}"])
     return path
 
 

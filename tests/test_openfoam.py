@@ -134,3 +134,35 @@ def test_diverging_run_stops_with_a_clear_message(coarse_case, tmp_path, capsys)
     assert "t = " in status["message"]
     assert "DIVERGED" in capsys.readouterr().err or status["status"] == "failed"
     assert (case / "0" / "alpha.particles").exists()
+
+
+def test_sigterm_to_the_driver_stops_the_solver(coarse_case, tmp_path):
+    """A killed driver must not leave the solver running unattended."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    case = tmp_path / "term"
+    shutil.copytree(coarse_case, case, ignore=shutil.ignore_patterns("log.*", "postProcessing",
+                                                                     "0.[0-9]*"))
+    with FoamFile(case / "system" / "controlDict") as f:
+        f["endTime"] = 50.0
+    proc = subprocess.Popen([sys.executable, "-m", "cases.generate", "run", str(case)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    log = case / "log.twoPhaseEulerFoam"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and (not log.exists() or "Time = " not in log.read_text()):
+        time.sleep(0.5)
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=60) == 1
+    time.sleep(1)
+    for pid in os.listdir("/proc"):
+        if pid.isdigit():
+            try:
+                assert os.readlink(f"/proc/{pid}/cwd") != str(case), "solver still running"
+            except OSError:
+                pass
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    assert status["status"] == "interrupted"
