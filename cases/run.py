@@ -55,6 +55,7 @@ class RunStatus:
     wall_seconds_total: float = 0.0   # all invocations, from the previous status
     sim_seconds_total: float = 0.0
     message: str = ""
+    pid: int = 0                      # the driver's process, while running
     log_tail: list[str] = field(default_factory=list)
 
     @property
@@ -168,12 +169,13 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
 
     status = RunStatus(solver=solver, start_time=latest if resume_from else 0.0,
                        sim_time=latest if resume_from else 0.0, end_time=target,
-                       period=scene.period,
+                       period=scene.period, pid=os.getpid(),
                        wall_seconds_total=float(previous.get("wall_seconds_total", 0.0))
                        if resume_from else 0.0,
                        sim_seconds_total=float(previous.get("sim_seconds_total", 0.0))
                        if resume_from else 0.0)
     log_path = case / f"log.{solver}"
+    status_path.write_text(json.dumps(asdict(status), indent=2) + "\n")   # "running"
     prep, cmd = _commands(case, solver, scene.n_procs)
     for c in prep:
         with open(case / f"log.{c[0]}", "w") as log:

@@ -2,6 +2,8 @@
 
     drum-post report CASE [--map-every REV] [--no-maps]
     drum-post map CASE [--time T]
+    drum-post indices CASE [--window 0.01 | --cells] [--threshold 0.3] [--tol 0.01]
+                           [--phases SMALL LARGE]
 """
 
 from __future__ import annotations
@@ -25,6 +27,14 @@ def main(argv: list[str] | None = None) -> int:
     m = sub.add_parser("map", help="volume-fraction map of one time (default: the latest)")
     m.add_argument("case", type=Path)
     m.add_argument("--time", type=float)
+    ix = sub.add_parser("indices", help="mixing indices, centroids, steady state, time-scale")
+    ix.add_argument("case", type=Path)
+    ix.add_argument("--window", type=float, default=0.010, help="window edge [m] (default 0.010)")
+    ix.add_argument("--cells", action="store_true", help="sample the cells, not windows")
+    ix.add_argument("--threshold", type=float, default=0.3,
+                    help="total solids fraction above which a sample is bed (default 0.3)")
+    ix.add_argument("--tol", type=float, default=0.01, help="steady-state tolerance per revolution")
+    ix.add_argument("--phases", nargs=2, metavar=("SMALL", "LARGE"))
     args = parser.parse_args(argv)
     try:
         if args.command == "report":
@@ -48,6 +58,20 @@ def main(argv: list[str] | None = None) -> int:
                                       case.scene["drum_diameter"] / 2, t, case.period,
                                       scene=case.scene["name"])
             print(out)
+        elif args.command == "indices":
+            from postprocess.mixing import Sampling, mixing_report, summary_line
+
+            if args.window <= 0:
+                raise CaseError(f"parameter '--window' must be positive, got {args.window}")
+            if not 0 <= args.threshold < 1:
+                raise CaseError(f"parameter '--threshold' must lie in [0, 1), got {args.threshold}")
+            sampling = Sampling(window=None if args.cells else args.window,
+                                threshold=args.threshold)
+            print(sampling.describe())
+            summary = mixing_report(args.case, sampling, tuple(args.phases) if args.phases else None,
+                                    tol=args.tol, out=sys.stdout)
+            print(summary_line(summary))
+            print(f"-> {args.case}/postProcessing/indices.csv, indices.png, indices_summary.json")
     except (CaseError, BedError) as err:
         print(f"drum-post: error: {err}", file=sys.stderr)
         return 2

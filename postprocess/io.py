@@ -15,6 +15,7 @@ Examples
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -169,7 +170,25 @@ class DrumCase:
                 out.append((t, child.name))
         out.sort()
         self._time_names = {t: name for t, name in out}
+        if out and self.is_running():
+            # The newest time of a running case may be half written.
+            out = out[:-1]
         return [t for t, _ in out]
+
+    def is_running(self) -> bool:
+        """Whether ``drum-case run`` reports the case as running."""
+        status = self.path / "postProcessing" / "run_status.json"
+        try:
+            record = json.loads(status.read_text())
+        except (OSError, ValueError):
+            return False
+        if record.get("status") != "running":
+            return False
+        try:                       # a driver that died leaves "running" behind
+            os.kill(int(record.get("pid", 0)), 0)
+        except (OSError, ValueError):
+            return False
+        return int(record.get("pid", 0)) > 0
 
     def _time_dir(self, time: float) -> Path:
         names = getattr(self, "_time_names", None)

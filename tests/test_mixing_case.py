@@ -1,0 +1,94 @@
+"""drum-post indices end to end on a real generated mesh and time layout.
+
+The two-phase solver has one granular phase, so the two solids here are
+written by the test into the time directories of a real coarse case (in
+ASCII at t = 0, binary later): what is tested is reading, sampling and the
+report, not the physics (the three-phase drum comes with the multi-solid
+library).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import shutil
+
+import numpy as np
+import pytest
+from foamlib import FoamFieldFile
+
+from postprocess.cli import main as drum_post
+from postprocess.io import read_plane_mesh
+
+from conftest import requires_openfoam
+
+pytestmark = [requires_openfoam]
+
+
+def _write(path, template, values, fmt):
+    shutil.copy(template, path)
+    f = FoamFieldFile(path)
+    with f:
+        f.format = fmt
+        f.object_ = path.name
+        f.internal_field = values
+
+
+@pytest.fixture(scope="module")
+def bidisperse_case(coarse_case, tmp_path_factory):
+    case = tmp_path_factory.mktemp("mix") / "bidisperse"
+    shutil.copytree(coarse_case, case, ignore=shutil.ignore_patterns("log.*", "postProcessing"))
+    scene = json.loads((case / "scene.json").read_text())
+    scene["name"] = "bidisperse"
+    scene["phases"] = [{"name": "small", "diameter": 175e-6, "density": 1760.0, "fraction": 0.5},
+                       {"name": "large", "diameter": 1e-3, "density": 3000.0, "fraction": 0.5}]
+    (case / "scene.json").write_text(json.dumps(scene))
+    mesh = read_plane_mesh(case)
+    c = mesh.centres
+    bed = c[:, 1] < -0.14
+    core = np.hypot(c[:, 0], c[:, 1] + 0.17) < 0.03
+    template = case / "0" / "alpha.particles"
+    for k, t in enumerate(np.arange(0.0, 121.0, 4.0)):
+        d = case / f"{t:g}"
+        d.mkdir(exist_ok=True)
+        s = 1 - math.exp(-t / 20.0)              # segregation grows with tau = 20 s
+        xa = np.where(core, 0.5 + 0.45 * s, 0.5 - 0.15 * s)
+        total = np.where(bed, 0.55, 0.0)
+        fmt = "ascii" if k == 0 else "binary"
+        _write(d / "alpha.small", template, xa * total, fmt)
+        _write(d / "alpha.large", template, (1 - xa) * total, fmt)
+    (case / "0" / "alpha.particles").unlink()
+    return case
+
+
+def test_indices_cli_end_to_end(bidisperse_case, capsys):
+    assert drum_post(["indices", str(bidisperse_case)]) == 0
+    out = capsys.readouterr().out
+    assert "square windows of 10 mm" in out and "Lacey" in out
+    pp = bidisperse_case / "postProcessing"
+    rows = list(csv.DictReader(open(pp / "indices.csv")))
+    assert len(rows) == 31
+    lacey = np.array([float(r["lacey"]) for r in rows])
+    radial = np.array([float(r["radial_segregation"]) for r in rows])
+    assert lacey[0] >= 0.99                       # uniform composition at t = 0
+    assert lacey[-1] < lacey[0] - 0.05            # segregation lowers Lacey
+    assert radial[0] == pytest.approx(0.0, abs=1e-9)
+    assert radial[-1] > 0.1                       # small grains in the core
+    assert float(rows[-1]["n_mean"]) > 100
+    summary = json.loads((pp / "indices_summary.json").read_text())
+    assert summary["small"] == "small" and summary["large"] == "large"
+    assert math.isfinite(summary["steady_state_time_s"]["lacey"])
+    assert (pp / "indices.png").stat().st_size > 0
+
+
+def test_cells_sampling_and_bad_options(bidisperse_case, capsys):
+    assert drum_post(["indices", str(bidisperse_case), "--cells"]) == 0
+    assert "the mesh cells" in capsys.readouterr().out
+    assert drum_post(["indices", str(bidisperse_case), "--window", "-1"]) == 2
+    assert "'--window'" in capsys.readouterr().err
+
+
+def test_monodisperse_case_is_a_clear_error(coarse_case, capsys):
+    assert drum_post(["indices", str(coarse_case)]) == 2
+    assert "two granular phases" in capsys.readouterr().err

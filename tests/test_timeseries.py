@@ -1,0 +1,52 @@
+"""Steady-state detection and the segregation time-scale fit."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from postprocess.timeseries import fit_relaxation, steady_state_time
+
+
+def test_fit_recovers_tau_from_a_noisy_exponential():
+    rng = np.random.default_rng(7)
+    errors = []
+    for seed in range(10):
+        rng = np.random.default_rng(seed)
+        t = np.linspace(0, 120, 121)
+        y = 0.02 + (0.08 - 0.02) * (1 - np.exp(-t / 25.0)) + rng.normal(0, 0.001, t.size)
+        fit = fit_relaxation(t, y)
+        assert fit.fitted, fit.reason
+        errors.append(abs(fit.tau - 25.0) / 25.0)
+        assert fit.y_inf == pytest.approx(0.08, abs=0.002)
+        assert fit.r2 > 0.98
+    assert max(errors) < 0.05
+
+
+def test_no_exponential_is_said_not_printed():
+    t = np.linspace(0, 60, 61)
+    rng = np.random.default_rng(0)
+    noise = fit_relaxation(t, rng.normal(0, 1, t.size))
+    assert not noise.fitted and noise.reason
+    flat = fit_relaxation(t, np.full(t.size, 0.3))
+    assert not flat.fitted and "does not change" in flat.reason
+    line = fit_relaxation(t, 0.01 * t)           # still rising linearly at the end
+    assert not line.fitted
+
+
+def test_steady_state_time_of_a_settling_index():
+    period = 30.0
+    t = np.arange(0, 301, 1.0)
+    value = 0.5 + 0.4 * np.exp(-t / 20.0)
+    ts = steady_state_time(t, value, period, tol=0.01)
+    # |I(t + T) - I(t)| = 0.4 e^{-t/20} (1 - e^{-1.5}) < 0.01 from t = 20 ln(0.4 (1 - e^-1.5) / 0.01)
+    expected = 20 * math.log(0.4 * (1 - math.exp(-1.5)) / 0.01)
+    assert ts == pytest.approx(expected, abs=1.0)
+
+
+def test_steady_state_is_nan_when_never_settled_or_too_short():
+    t = np.arange(0, 100, 1.0)
+    assert math.isnan(steady_state_time(t, np.sin(t), 30.0))
+    assert math.isnan(steady_state_time(t[:10], np.ones(10), 30.0))
