@@ -1,0 +1,105 @@
+#!/usr/bin/env python3
+"""Study: how model settings change the dynamic angle of repose and the air speed.
+
+Runs short coarse-mesh variants of a scene from the same initial state and
+prints, over the second half of each run, the mean and spread of the
+dynamic angle of repose, the largest air speed, the solids mass drift and
+the wall seconds per revolution. The evidence behind the scene table's
+friction defaults; rerun it to check them.
+
+Usage::
+
+    python scripts/angle_study.py [--sim-time 20] [--cells 1400] [--only NAME ...]
+        [-o docs/results/angle_study.csv]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from cases.generate import generate
+from cases.run import run_case
+from cases.scene import load_scene
+from postprocess.report import report
+
+#: name -> scene overrides (on top of the scene table's values)
+VARIANTS: dict[str, dict] = {
+    "stock friction (28.5 deg, 0.5)": {"friction_angle": 28.5, "alpha_min_friction": 0.5},
+    "table defaults": {},
+    "friction from 0.35": {"alpha_min_friction": 0.35},
+    "restitution 0.8": {"restitution": 0.8},
+    "equilibrium Theta": {"equilibrium": True},
+    "maxCo 0.5": {"max_co": 0.5},
+}
+
+
+def run_variant(name: str, overrides: dict, scene_name: str, cells: int, sim_time: float,
+                workdir: Path, mesh_from: Path | None) -> tuple[dict, Path]:
+    scene = load_scene(scene_name, cells=cells, end_time=sim_time, write_interval=0.5,
+                       **overrides)
+    case = workdir / "".join(ch if ch.isalnum() else "_" for ch in name)
+    generate(scene, case)
+    if mesh_from is None:
+        subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
+    else:
+        shutil.copytree(mesh_from / "constant" / "polyMesh", case / "constant" / "polyMesh")
+        shutil.copytree(mesh_from / "0", case / "0")
+    rc = run_case(case, progress_every=120, out=io.StringIO())
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    rows = report(case, maps=False)
+    t = np.array([r.time for r in rows])
+    late = t >= 0.5 * t[-1]
+    angle = np.array([r.angle_deg for r in rows])[late]
+    m0 = sum(rows[0].masses.values())
+    row = {
+        "variant": name, "overrides": json.dumps(overrides), "status": status["status"] if rc == 0
+        else f"{status['status']}: {status['message']}", "sim_time_s": float(t[-1]),
+        "angle_mean_deg": float(np.nanmean(angle)), "angle_std_deg": float(np.nanstd(angle)),
+        "angle_min_deg": float(np.nanmin(angle)), "angle_max_deg": float(np.nanmax(angle)),
+        "air_max_mps": float(np.mean([r.air_max for r, k in zip(rows, late) if k])),
+        "mass_drift": float(sum(rows[-1].masses.values()) / m0 - 1),
+        "wall_s_per_rev": status["wall_seconds_total"] / status["sim_seconds_total"] * scene.period,
+    }
+    return row, case
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scene", default="monodisperse")
+    parser.add_argument("--cells", type=int, default=1400)
+    parser.add_argument("--sim-time", type=float, default=20.0)
+    parser.add_argument("--only", nargs="*", help="variant names to run (default: all)")
+    parser.add_argument("-o", "--output", type=Path)
+    args = parser.parse_args(argv)
+    variants = {k: v for k, v in VARIANTS.items() if not args.only or k in args.only}
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="angle_") as tmp:
+        first = None
+        for name, overrides in variants.items():
+            row, case = run_variant(name, overrides, args.scene, args.cells, args.sim_time,
+                                    Path(tmp), first)
+            first = first or case
+            rows.append(row)
+            print(" | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row.values()),
+                  flush=True)
+    if args.output:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        with open(args.output, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
