@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -103,6 +103,7 @@ class Scene:
     n_alpha_subcycles: int = 2
     momentum_predictor: bool = False
     face_momentum: bool = False
+    implicit_phase_pressure: bool = True
     alpha_scheme: str = "vanLeer"
     u_scheme: str = "limitedLinearV 1"
     theta_scheme: str = "limitedLinear 1"

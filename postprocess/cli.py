@@ -27,6 +27,9 @@ def main(argv: list[str] | None = None) -> int:
     m = sub.add_parser("map", help="volume-fraction map of one time (default: the latest)")
     m.add_argument("case", type=Path)
     m.add_argument("--time", type=float)
+    m.add_argument("--field", action="append", default=[],
+                   help="field to draw instead of the solids fractions; mag(U.air) draws a"
+                        " speed on its own scale (repeatable)")
     ix = sub.add_parser("indices", help="mixing indices, centroids, steady state, time-scale")
     ix.add_argument("case", type=Path)
     ix.add_argument("--window", type=float, default=0.010, help="window edge [m] (default 0.010)")
@@ -52,12 +55,28 @@ def main(argv: list[str] | None = None) -> int:
             if not times:
                 raise CaseError(f"{case.path}: no complete written time")
             t = times[-1] if args.time is None else min(times, key=lambda x: abs(x - args.time))
-            fields = {f"alpha.{p}": case.field(f"alpha.{p}", t) for p in case.solid_phases}
-            out = volume_fraction_map(case.path / "postProcessing" / "maps" / f"alpha_{t:09.3f}.png",
-                                      case.mesh, fields, float(case.scene["alpha_max"]),
-                                      case.scene["drum_diameter"] / 2, t, case.period,
-                                      scene=case.scene["name"])
-            print(out)
+            radius = case.scene["drum_diameter"] / 2
+            if not args.field:
+                fields = {f"alpha.{p}": case.field(f"alpha.{p}", t) for p in case.solid_phases}
+                out = volume_fraction_map(case.path / "postProcessing" / "maps" / f"alpha_{t:09.3f}.png",
+                                          case.mesh, fields, float(case.scene["alpha_max"]),
+                                          radius, t, case.period, scene=case.scene["name"])
+                print(out)
+            for name in args.field:
+                import numpy as np
+
+                if name.startswith("mag(") and name.endswith(")"):
+                    values = np.linalg.norm(case.field(name[4:-1], t), axis=1)
+                else:
+                    values = case.field(name, t)
+                    if values.ndim != 1:
+                        raise CaseError(f"field '{name}' is not a scalar: use mag({name})")
+                tag = name.replace("(", "_").replace(")", "")
+                out = volume_fraction_map(case.path / "postProcessing" / "maps" / f"{tag}_{t:09.3f}.png",
+                                          case.mesh, {name: values}, float(values.max()) or 1.0,
+                                          radius, t, case.period, scene=case.scene["name"],
+                                          label=name)
+                print(out)
         elif args.command == "indices":
             from postprocess.mixing import Sampling, mixing_report, summary_line
 

@@ -115,7 +115,7 @@ def mixing_indices(samples: Samples) -> MixingIndices:
     keep = w > 0
     if not keep.any():
         raise MixingError("empty bed: no sample holds solids")
-    va, vb, n, w = samples.va[keep], samples.vb[keep], samples.n[keep], w[keep]
+    va, n, w = samples.va[keep], samples.n[keep], w[keep]
     P = float(va.sum() / w.sum())
     if P <= 0.0 or P >= 1.0:
         raise MixingError(f"the bed holds one species only (P = {P:g}): indices undefined")

@@ -36,9 +36,11 @@ def draw_map(ax, mesh: PlaneMesh, values: np.ndarray, vmax: float, radius: float
 
 def volume_fraction_map(path: Path, mesh: PlaneMesh, fields: dict[str, np.ndarray],
                         alpha_max: float, radius: float, time: float, period: float,
-                        scene: str = "", surface: tuple[np.ndarray, np.ndarray] | None = None
-                        ) -> Path:
+                        scene: str = "", surface: tuple[np.ndarray, np.ndarray] | None = None,
+                        label: str = "volume fraction") -> Path:
     """Write a PNG with one panel per field (same scale 0..alpha_max).
+
+    ``alpha_max`` is the top of the colour scale; ``label`` names the scale.
 
     Parameters
     ----------
@@ -50,12 +52,12 @@ def volume_fraction_map(path: Path, mesh: PlaneMesh, fields: dict[str, np.ndarra
     n = len(fields)
     fig, axes = plt.subplots(1, n, figsize=(4.2 * n + 0.8, 4.4), squeeze=False)
     coll = None
-    for ax, (label, values) in zip(axes[0], fields.items()):
-        coll = draw_map(ax, mesh, values, alpha_max, radius, title=label)
+    for ax, (name, values) in zip(axes[0], fields.items()):
+        coll = draw_map(ax, mesh, values, alpha_max, radius, title=name)
         if surface is not None:
             ax.plot(*surface, "r-", lw=1.0)
     fig.suptitle(f"{scene}  t = {time:.2f} s  ({time / period:.2f} rev)", fontsize=10)
-    fig.colorbar(coll, ax=axes[0].tolist(), shrink=0.85, label="volume fraction")
+    fig.colorbar(coll, ax=axes[0].tolist(), shrink=0.85, label=label)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)

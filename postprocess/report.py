@@ -19,7 +19,11 @@ air_max, air_freeboard_max, air_bed_mean, solids_bed_mean [m/s]
     the solids in the bed (solids fraction above the surface threshold)
 dilute_solids_share, dilute_solids_speed
     share of the solids volume in dilute cells (1e-4 < solids < 0.05), the
-    "dust" over the bed that drags the air along, and its mean speed [m/s]
+    "dust" over the bed, and its mean speed [m/s]
+freeboard_solids
+    area-mean solids fraction where it is below 0.01: the dust that makes the
+    freeboard's air-solids mixture heavier than air (by a factor
+    1 + freeboard_solids * rho_s / rho_air)
 """
 
 from __future__ import annotations
@@ -54,6 +58,7 @@ class BedRow:
     solids_bed_mean: float
     dilute_solids_share: float
     dilute_solids_speed: float
+    freeboard_solids: float
     masses: dict[str, float]
 
 
@@ -87,6 +92,8 @@ def measure(case: DrumCase, sampler: BedSampler, time: float) -> tuple[BedRow, o
         dilute_solids_share=float(np.sum(w[dilute]) / np.sum(w)) if np.sum(w) > 0 else math.nan,
         dilute_solids_speed=float(np.sum(w[dilute] * np.linalg.norm(u_solid[dilute], axis=1))
                                   / np.sum(w[dilute])) if np.sum(w[dilute]) > 0 else math.nan,
+        freeboard_solids=float(np.sum(solids[free] * mesh.areas[free]) / np.sum(mesh.areas[free]))
+        if free.any() else math.nan,
         masses={p: solids_mass(a, case.densities[p], mesh.volumes) for p, a in alphas.items()},
     )
     return row, (alphas, surface)
@@ -102,7 +109,8 @@ def write_csv(path: Path, rows: list[BedRow]) -> Path:
         out.writerow(["time", "revolutions", "angle_deg", "surface_rms_mm", "active_layer_mm",
                       *[f"mass_{p}" for p in phases], *[f"mass_drift_{p}" for p in phases],
                       "max_solids", "air_max", "air_freeboard_max", "air_bed_mean",
-                      "solids_bed_mean", "dilute_solids_share", "dilute_solids_speed"])
+                      "solids_bed_mean", "dilute_solids_share", "dilute_solids_speed",
+                      "freeboard_solids"])
         for r in rows:
             out.writerow([f"{r.time:.6g}", f"{r.revolutions:.5f}", f"{r.angle_deg:.3f}",
                           f"{r.surface_rms_mm:.3f}", f"{r.active_layer_mm:.2f}",
@@ -110,7 +118,8 @@ def write_csv(path: Path, rows: list[BedRow]) -> Path:
                           *[f"{(r.masses[p] - m0[p]) / m0[p]:.3e}" for p in phases],
                           f"{r.max_solids:.5f}", f"{r.air_max:.4g}", f"{r.air_freeboard_max:.4g}",
                           f"{r.air_bed_mean:.4g}", f"{r.solids_bed_mean:.4g}",
-                          f"{r.dilute_solids_share:.3e}", f"{r.dilute_solids_speed:.4g}"])
+                          f"{r.dilute_solids_share:.3e}", f"{r.dilute_solids_speed:.4g}",
+                          f"{r.freeboard_solids:.3e}"])
     return path
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 import shutil
 
 import numpy as np
@@ -118,6 +117,9 @@ def test_report_writes_csv_maps_and_plot(short_run):
     assert len(rows) == 1 + len(DrumCase(short_run).times())
     assert (pp / "bed.png").stat().st_size > 0
     assert list((pp / "maps").glob("alpha_*.png"))
+    assert drum_post(["map", str(short_run), "--field", "mag(U.air)"]) == 0
+    assert list((pp / "maps").glob("mag_U.air_*.png"))
+    assert drum_post(["map", str(short_run), "--field", "U.air"]) == 2
 
 
 def test_diverging_run_stops_with_a_clear_message(coarse_case, tmp_path, capsys):
