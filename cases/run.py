@@ -225,8 +225,16 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                     last_print = now
                     _progress(status, now - t0, dt, out)
         except KeyboardInterrupt:
-            os.killpg(proc.pid, signal.SIGTERM)
-            status.status, status.message = "interrupted", "stopped by a signal"
+            # SIGUSR1 = the case's stopAtWriteNowSignal: write, then stop.
+            os.killpg(proc.pid, signal.SIGUSR1)
+            try:
+                for line in proc.stdout:
+                    log.write(line)
+                proc.wait(timeout=120)
+            except (subprocess.TimeoutExpired, OSError, ValueError):
+                os.killpg(proc.pid, signal.SIGTERM)
+            status.status = "interrupted"
+            status.message = f"stopped by a signal at t = {status.sim_time:g} s (time written)"
         finally:
             for sig, handler in previous_handlers.items():
                 signal.signal(sig, handler)

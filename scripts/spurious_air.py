@@ -11,7 +11,10 @@ speed and the mean solids fraction ("dust") in the freeboard every 0.05 s:
 3. ``cartesian``: a 40 x 40 square box (blockMesh), whose cell faces are
    aligned with the flat bed surface and with gravity;
 4. ``cartesian, tilted 25 deg``: the same box turned by 25 degrees, so the
-   flat bed surface cuts its orthogonal cells into steps.
+   flat bed surface cuts its orthogonal cells into steps;
+5. O-grid variants that leave the cause in place: ``faceMomentum``, no
+   implicit phase pressure, a frictional-pressure coefficient 10 times
+   smaller.
 
 Usage::
 
@@ -80,7 +83,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("-o", "--output", type=Path)
     args = parser.parse_args(argv)
     setups = {"o-grid": ({}, False, 0.0), "o-grid, g = 0": ({"gravity": 1e-6}, False, 0.0),
-              "cartesian": ({}, True, 0.0), "cartesian, tilted 25 deg": ({}, True, 25.0)}
+              "cartesian": ({}, True, 0.0), "cartesian, tilted 25 deg": ({}, True, 25.0),
+              "o-grid, faceMomentum": ({"face_momentum": True}, False, 0.0),
+              "o-grid, explicit phase p": ({"implicit_phase_pressure": False}, False, 0.0),
+              "o-grid, Fr / 10": ({"friction_fr": 0.005}, False, 0.0)}
     rows = []
     with tempfile.TemporaryDirectory(prefix="air_") as tmp:
         for name, (overrides, cartesian, tilt) in setups.items():

@@ -168,3 +168,5 @@ def test_sigterm_to_the_driver_stops_the_solver(coarse_case, tmp_path):
                 pass
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     assert status["status"] == "interrupted"
+    # the solver wrote the time it had reached before it stopped
+    assert DrumCase(case).times()[-1] > 0
