@@ -36,6 +36,50 @@ _FATAL = ("FOAM FATAL", "Negative initial temperature", "Foam::sigFpe::sigHandle
           "Foam::sigSegv::sigHandler", "Maximum number of iterations exceeded")
 
 
+#: A solver log larger than this is gzipped to log.<solver>.<k>.gz and a new
+#: one begun: OpenFOAM writes about 2.5 kB per step, 75 MB per revolution of
+#: the coarse drum, and compresses about tenfold.
+LOG_ROTATE_BYTES = 50 * 1024**2
+
+
+class RotatingLog:
+    """A solver log that gzips itself to ``log.<solver>.<k>.gz`` past a size.
+
+    Rotation happens only at a ``Time = `` line, so each part starts with a
+    whole time step.
+    """
+
+    def __init__(self, path: Path, mode: str, limit: int = LOG_ROTATE_BYTES):
+        self.path, self.limit = path, limit
+        self._fh = open(path, mode)
+
+    def write(self, line: str) -> None:
+        if self._fh.tell() > self.limit and _TIME.match(line):
+            self._rotate()
+        self._fh.write(line)
+
+    def _rotate(self) -> None:
+        import gzip
+
+        self._fh.close()
+        k = 1
+        while self.path.with_name(f"{self.path.name}.{k}.gz").exists():
+            k += 1
+        with open(self.path, "rb") as src, \
+                gzip.open(self.path.with_name(f"{self.path.name}.{k}.gz"), "wb", 6) as dst:
+            shutil.copyfileobj(src, dst)
+        self._fh = open(self.path, "w")
+
+    def close(self) -> None:
+        self._fh.close()
+
+    def __enter__(self) -> "RotatingLog":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
 class RunError(RuntimeError):
     """The solver could not be started, or it diverged."""
 
@@ -186,7 +230,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
     tail: list[str] = []
     t0 = time.monotonic()
     last_print = 0.0
-    with open(log_path, mode) as log:
+    with RotatingLog(log_path, mode) as log:
         if mode == "a":
             log.write(f"\n// ---- drum-case run: resumed from t = {latest:g} s ----\n")
         print(f"{case.name}: {' '.join(cmd)} from t = {status.sim_time:g} s to {target:g} s"

@@ -102,3 +102,4 @@ def test_cli_reports_bad_input_without_writing(tmp_path, capsys):
     assert drum_case(["generate", "monodisperse", "-o", str(out), "--set", "fill=1.2"]) == 2
     assert "'fill'" in capsys.readouterr().err
     assert not out.exists()
+

@@ -1,0 +1,29 @@
+"""The run driver's pieces that need no solver."""
+
+from __future__ import annotations
+
+import gzip
+
+from cases.run import RotatingLog, _diagnose
+
+
+def test_rotating_log_gzips_whole_time_steps(tmp_path):
+    path = tmp_path / "log.solver"
+    with RotatingLog(path, "w", limit=100) as log:
+        for step in range(10):
+            log.write(f"Time = {step}\n")
+            log.write("x" * 60 + "\n")
+    parts = sorted(tmp_path.glob("log.solver.*.gz"))
+    assert len(parts) >= 3
+    text = "".join(gzip.open(p, "rt").read() for p in parts) + path.read_text()
+    assert text.count("Time = ") == 10
+    assert all(gzip.open(p, "rt").read().startswith("Time = ") for p in parts[1:])
+
+
+def test_divergence_markers_name_the_field_and_time():
+    line = "smoothSolver:  Solving for alpha.particles, Initial residual = nan, Final residual = nan, No Iterations 1000"
+    msg = _diagnose(line, 12.5)
+    assert "alpha.particles" in msg and "t = 12.5" in msg
+    assert _diagnose("trapFpe: Floating point exception trapping enabled (FOAM_SIGFPE).", 0) is None
+    assert "FOAM FATAL" in _diagnose("--> FOAM FATAL ERROR: ", 3.0)
+    assert _diagnose("smoothSolver:  Solving for Ux, Initial residual = 0.1, Final residual = 1e-6", 1) is None
