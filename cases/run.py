@@ -149,6 +149,25 @@ def _diagnose(line: str, last_time: float) -> str | None:
     return None
 
 
+def check_solver(solver: str) -> str:
+    """The path of the rebuilt solver; refuse Debian's own binary.
+
+    Debian's -O3 build of the v1912 multiphase solvers is miscompiled (its
+    twoPhaseEulerFoam diverges on the first step of a drum), so a solver
+    found outside the source tree's ``$FOAM_APPBIN`` is an error, not a
+    fallback.
+    """
+    path = shutil.which(solver)
+    if path is None:
+        raise RunError(f"{solver} is not on the PATH: run scripts/setup, then source scripts/env.sh")
+    appbin = os.environ.get("FOAM_APPBIN", "")
+    if not appbin or not os.path.realpath(path).startswith(os.path.realpath(appbin) + os.sep):
+        raise RunError(f"{solver} resolves to {path}, not to the safe-flag rebuild in"
+                       f" $FOAM_APPBIN ({appbin or 'unset'}): run scripts/setup and source"
+                       " scripts/env.sh (Debian's own binary is miscompiled)")
+    return path
+
+
 def _set_start(case: Path, resume_from: float | None, end_time: float | None) -> None:
     control = FoamFile(case / "system" / "controlDict")
     with control:
@@ -195,8 +214,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
     if not (case / "0").is_dir():
         raise RunError(f"{case} has no 0/ directory: run its Allrun -mesh first")
     solver = scene.solver
-    if shutil.which(solver) is None:
-        raise RunError(f"{solver} is not on the PATH: source scripts/env.sh")
+    check_solver(solver)
     status_path = case / "postProcessing" / "run_status.json"
     status_path.parent.mkdir(exist_ok=True)
     previous = json.loads(status_path.read_text()) if status_path.exists() else {}

@@ -34,6 +34,11 @@ export FOAM_USER_LIBBIN="$_drum_root/platform/lib"
 export PATH="$FOAM_USER_APPBIN:$FOAM_APPBIN:$PATH"
 export LD_LIBRARY_PATH="$FOAM_USER_LIBBIN:$FOAM_LIBBIN:${LD_LIBRARY_PATH:-}"
 
+if [ ! -x "$FOAM_APPBIN/twoPhaseEulerFoam" ]; then
+    echo "scripts/env.sh: warning: no rebuilt twoPhaseEulerFoam in $FOAM_APPBIN;" \
+         "run scripts/setup (Debian's own binary is miscompiled and is refused)" >&2
+fi
+
 if [ -x "$_drum_root/.venv/bin/python" ]; then
     export VIRTUAL_ENV="$_drum_root/.venv"
     export PATH="$VIRTUAL_ENV/bin:$PATH"

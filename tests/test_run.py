@@ -27,3 +27,20 @@ def test_divergence_markers_name_the_field_and_time():
     assert _diagnose("trapFpe: Floating point exception trapping enabled (FOAM_SIGFPE).", 0) is None
     assert "FOAM FATAL" in _diagnose("--> FOAM FATAL ERROR: ", 3.0)
     assert _diagnose("smoothSolver:  Solving for Ux, Initial residual = 0.1, Final residual = 1e-6", 1) is None
+
+
+def test_debian_solver_binary_is_refused(monkeypatch, tmp_path):
+    import pytest
+
+    from cases.run import RunError, check_solver
+
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    (fake / "twoPhaseEulerFoam").write_text("#!/bin/sh\n")
+    (fake / "twoPhaseEulerFoam").chmod(0o755)
+    monkeypatch.setenv("PATH", str(fake))
+    monkeypatch.setenv("FOAM_APPBIN", str(tmp_path / "elsewhere"))
+    with pytest.raises(RunError, match="miscompiled"):
+        check_solver("twoPhaseEulerFoam")
+    monkeypatch.setenv("FOAM_APPBIN", str(fake))
+    assert check_solver("twoPhaseEulerFoam") == str(fake / "twoPhaseEulerFoam")
