@@ -46,9 +46,13 @@ def test_binomial_random_mix_gives_lacey_and_poole_near_one():
         m = mixing_indices(samples(x, n=n))
         lacey.append(m.lacey)
         poole.append(m.poole)
-    # sampling error of a variance from k samples: about sqrt(2/k) relative
-    assert np.mean(lacey) == pytest.approx(1.0, abs=3 * math.sqrt(2 / k) / n / (1 - 1 / n) / math.sqrt(40) * n)
-    assert np.mean(poole) == pytest.approx(1.0, abs=0.02)
+    # A binomial sample composition has variance sigma_r^2 exactly; the
+    # variance estimated from k samples has a relative error sqrt(2/k), so
+    # Lacey = (s0 - s2)/(s0 - sr) errs by sqrt(2/k)/(n-1) per seed and Poole
+    # = sr/s by sqrt(1/(2k)); both shrink with the number of seeds.
+    seeds = len(lacey)
+    assert np.mean(lacey) == pytest.approx(1.0, abs=4 * math.sqrt(2 / k) / (n - 1) / math.sqrt(seeds))
+    assert np.mean(poole) == pytest.approx(1.0, abs=4 * math.sqrt(1 / (2 * k)) / math.sqrt(seeds))
 
 
 def test_half_segregated_bed_by_hand():
