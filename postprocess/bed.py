@@ -85,7 +85,7 @@ class BedSampler:
         return np.ma.filled(interp(x, y), np.nan)
 
     def surface(self, solids: np.ndarray, threshold: float = SURFACE_THRESHOLD,
-                core: float = 0.6, n_lines: int = 81, n_points: int = 400) -> Surface:
+                core: float = 0.6, n_lines: int = 61, n_points: int = 200) -> Surface:
         """Find the free surface of a bed and fit its central part with a line.
 
         Parameters
@@ -101,21 +101,23 @@ class BedSampler:
             raise BedError(f"no bed: the solids fraction never reaches {threshold}")
         r = self.radius
         xs = np.linspace(-0.98 * r, 0.98 * r, n_lines)
+        # All vertical lines sampled in one interpolation: top to bottom,
+        # each line spanning its chord of the drum.
+        half = np.sqrt(np.maximum(r * r - xs * xs, 0.0)) * 0.995
+        frac = np.linspace(1.0, -1.0, n_points)
+        X = np.repeat(xs[:, None], n_points, axis=1)
+        Y = half[:, None] * frac[None, :]
+        A = np.nan_to_num(self.sample(solids, X.ravel(), Y.ravel()).reshape(X.shape), nan=0.0)
+        above = A >= threshold
+        first = np.argmax(above, axis=1)
+        ok = above.any(axis=1) & (first > 0)        # a bed, and a surface above it
         px, py = [], []
-        for x in xs:
-            half = np.sqrt(max(r * r - x * x, 0.0))
-            y = np.linspace(half * 0.995, -half * 0.995, n_points)   # top to bottom
-            a = self.sample(solids, np.full_like(y, x), y)
-            above = np.nan_to_num(a, nan=0.0) >= threshold
-            if not above.any():
-                continue
-            k = int(np.argmax(above))          # first sample in the bed, from the top
-            if k == 0:
-                continue                       # the column is full: no surface here
-            a0, a1 = a[k - 1], a[k]
+        for i in np.nonzero(ok)[0]:
+            k = first[i]
+            a0, a1 = A[i, k - 1], A[i, k]
             w = (threshold - a0) / (a1 - a0) if a1 != a0 else 0.0
-            px.append(x)
-            py.append(y[k - 1] + w * (y[k] - y[k - 1]))
+            px.append(xs[i])
+            py.append(Y[i, k - 1] + w * (Y[i, k] - Y[i, k - 1]))
         if len(px) < 5:
             raise BedError("fewer than 5 surface points: no free surface found")
         px, py = np.array(px), np.array(py)

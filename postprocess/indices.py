@@ -144,31 +144,43 @@ def mixing_indices(samples: Samples) -> MixingIndices:
 
 
 # ---------------------------------------------------------------- sampling
-def _clip(poly: np.ndarray, x0: float, x1: float, y0: float, y1: float) -> np.ndarray:
-    """Sutherland-Hodgman clip of a polygon to an axis-aligned rectangle."""
+def _clip(poly: list[tuple[float, float]], x0: float, x1: float, y0: float, y1: float
+          ) -> list[tuple[float, float]]:
+    """Sutherland-Hodgman clip of a polygon to an axis-aligned rectangle.
+
+    Plain floats, not numpy: the polygons have four vertices, where numpy's
+    per-call overhead dominates.
+    """
     out = poly
     for axis, bound, keep_below in ((0, x0, False), (0, x1, True), (1, y0, False), (1, y1, True)):
-        if len(out) == 0:
+        if not out:
             break
-        pts, nxt = out, np.roll(out, -1, axis=0)
-        inside = pts[:, axis] <= bound if keep_below else pts[:, axis] >= bound
-        inside_n = np.roll(inside, -1)
         res = []
-        for p, q, ip, iq in zip(pts, nxt, inside, inside_n):
-            if ip:
-                res.append(p)
-            if ip != iq:
-                t = (bound - p[axis]) / (q[axis] - p[axis])
-                res.append(p + t * (q - p))
-        out = np.array(res) if res else np.empty((0, 2))
+        prev = out[-1]
+        prev_in = prev[axis] <= bound if keep_below else prev[axis] >= bound
+        for cur in out:
+            cur_in = cur[axis] <= bound if keep_below else cur[axis] >= bound
+            if cur_in != prev_in:
+                t = (bound - prev[axis]) / (cur[axis] - prev[axis])
+                res.append((prev[0] + t * (cur[0] - prev[0]), prev[1] + t * (cur[1] - prev[1])))
+            if cur_in:
+                res.append(cur)
+            prev, prev_in = cur, cur_in
+        out = res
     return out
 
 
-def _area(poly: np.ndarray) -> float:
-    if len(poly) < 3:
+def _area(poly) -> float:
+    """Shoelace area of a polygon given as a sequence of (x, y)."""
+    n = len(poly)
+    if n < 3:
         return 0.0
-    x, y = poly[:, 0], poly[:, 1]
-    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
+    acc = 0.0
+    for k in range(n):
+        x0, y0 = poly[k - 1]
+        x1, y1 = poly[k]
+        acc += x0 * y1 - x1 * y0
+    return 0.5 * abs(acc)
 
 
 @dataclass(frozen=True)
@@ -197,8 +209,10 @@ class WindowMap:
         j0 = int(math.floor((allpts[:, 1].min() - oy) / edge))
         ni = int(math.floor((allpts[:, 0].max() - ox) / edge)) - i0 + 1
         win, cel, are = [], [], []
-        for c, poly in enumerate(polygons):
-            lo, hi = poly.min(axis=0), poly.max(axis=0)
+        for c, poly_array in enumerate(polygons):
+            poly = [(float(x), float(y)) for x, y in poly_array]
+            lo = (min(p[0] for p in poly), min(p[1] for p in poly))
+            hi = (max(p[0] for p in poly), max(p[1] for p in poly))
             # a cell edge on a window edge belongs to one side only (1e-9 edge)
             ia, ib = math.floor((lo[0] - ox) / edge + 1e-9), math.floor((hi[0] - ox) / edge - 1e-9)
             ja, jb = math.floor((lo[1] - oy) / edge + 1e-9), math.floor((hi[1] - oy) / edge - 1e-9)
