@@ -103,3 +103,17 @@ def test_cli_reports_bad_input_without_writing(tmp_path, capsys):
     assert "'fill'" in capsys.readouterr().err
     assert not out.exists()
 
+
+
+def test_allclean_returns_a_case_to_its_generated_state(tmp_path):
+    import subprocess
+
+    case = generate(load_scene("monodisperse"), tmp_path / "c")
+    for d in ("0", "0.5", "12", "processor0", "postProcessing", "constant/polyMesh"):
+        (case / d).mkdir(parents=True)
+        (case / d / "x").write_text("1")
+    (case / "log.twoPhaseEulerFoam").write_text("log")
+    subprocess.run(["./Allclean"], cwd=case, check=True)
+    left = sorted(p.name for p in case.iterdir())
+    assert left == ["0.orig", "Allclean", "Allrun", "constant", "drum.geo", "scene.json", "system"]
+    assert (case / "constant" / "phaseProperties").exists()
