@@ -88,7 +88,10 @@ def mixing_report(case_path: Path, sampling: Sampling = Sampling(),
         except MixingError as err:
             row.update({name: math.nan for name in INDEX_NAMES}, error=str(err))
         try:
-            surface = sampler.surface(aa + ab)
+            # The surface only serves the depth centroids here: a coarser
+            # sampling (41 x 150 points) is enough and keeps 500 times of a
+            # 22000-cell case within half a minute.
+            surface = sampler.surface(aa + ab, n_lines=41, n_points=150)
         except BedError:
             surface = None
         for tag, alpha in (("small", aa), ("large", ab)):
