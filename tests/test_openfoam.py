@@ -170,3 +170,23 @@ def test_sigterm_to_the_driver_stops_the_solver(coarse_case, tmp_path):
     assert status["status"] == "interrupted"
     # the solver wrote the time it had reached before it stopped
     assert DrumCase(case).times()[-1] > 0
+
+
+def test_two_rank_run_matches_the_serial_run(coarse_case, tmp_path):
+    """decomposePar, mpirun -np 2 ... -parallel, reconstructPar, as drum-case run does."""
+    results = {}
+    for n in (1, 2):
+        case = tmp_path / f"np{n}"
+        generate(load_scene("monodisperse", cells=1400, end_time=0.05, write_interval=0.05,
+                            n_procs=n), case)
+        shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+        shutil.copytree(coarse_case / "0", case / "0")
+        assert run_case(case, progress_every=60) == 0
+        results[n] = DrumCase(case)
+    assert (tmp_path / "np2" / "processor1").is_dir()
+    assert "End" in (tmp_path / "np2" / "log.reconstructPar").read_text()
+    # Same fields within solver tolerance (GAMG on two ranks agglomerates
+    # differently, so not to the bit).
+    for name, tol in (("alpha.particles", 1e-5), ("U.particles", 1e-4), ("U.air", 1e-4)):
+        a, b = (results[n].field(name, 0.05) for n in (1, 2))
+        assert np.abs(a - b).max() < tol, name
