@@ -37,6 +37,7 @@ VARIANTS: dict[str, dict] = {
     "stock friction (28.5 deg, 0.5)": {"friction_angle": 28.5, "alpha_min_friction": 0.5},
     "table defaults": {},
     "friction from 0.35": {"alpha_min_friction": 0.35},
+    "friction from 0.45": {"alpha_min_friction": 0.45},
     "restitution 0.8": {"restitution": 0.8},
     "equilibrium Theta": {"equilibrium": True},
     "maxCo 0.5": {"max_co": 0.5},
