@@ -12,6 +12,7 @@ Command line (``drum-case``)::
     drum-case generate SCENE [-o DIR] [--set key=value ...] [--force]
     drum-case run CASE [--no-resume]
     drum-case list
+    drum-case sweep SPEC.toml [--dry-run] [--slurm] [--retry-failed]
 """
 
 from __future__ import annotations
@@ -226,6 +227,11 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--no-resume", action="store_true", help="start again from time 0")
     r.add_argument("--end-time", type=float, help="override endTime [s]")
     sub.add_parser("list", help="list the scenes of the table")
+    sw = sub.add_parser("sweep", help="generate and run a parameter sweep from a TOML spec")
+    sw.add_argument("spec", type=Path)
+    sw.add_argument("--dry-run", action="store_true", help="list the cases, run nothing")
+    sw.add_argument("--slurm", action="store_true", help="submit through foamlib's SLURM case")
+    sw.add_argument("--retry-failed", action="store_true", help="run failed cases again")
     args = parser.parse_args(argv)
     try:
         if args.command == "generate":
@@ -240,6 +246,17 @@ def main(argv: list[str] | None = None) -> int:
             from cases.run import run_case
 
             return run_case(args.case, resume=not args.no_resume, end_time=args.end_time)
+        elif args.command == "sweep":
+            from cases.sweep import load_sweep, run_sweep
+
+            sweep = load_sweep(args.spec)
+            if args.dry_run:
+                for point in sweep.cases:
+                    print(f"{sweep.output / point.name}: {point.values}")
+                return 0
+            table = run_sweep(sweep, slurm=args.slurm, retry_failed=args.retry_failed,
+                              out=sys.stdout)
+            print(f"results: {table}")
         elif args.command == "list":
             for name, raw in load_table().items():
                 print(f"{name:16s} {raw.get('notes', '')}")

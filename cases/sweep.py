@@ -1,0 +1,241 @@
+"""Parameter sweeps: a TOML spec -> generated cases -> runs -> one results table.
+
+Spec (TOML)::
+
+    base = "monodisperse"          # a scene of cases/scenes.toml
+    mode = "grid"                  # every combination of the axes; "list": i-th values together
+    output = "sweeps/fill_rpm"     # where the cases go (relative to the spec file)
+    max_parallel = 2               # cases running at once (cores)
+
+    [axes]                         # scene parameters, or d_<phase> / rho_<phase>
+    fill = [0.10, 0.15, 0.20]
+    rpm = [2.0, 5.0]
+
+    [set]                          # fixed overrides for every case
+    end_time = 30.0
+
+Each case is named from its axis values (``fill0.1_rpm2``), so a name means
+the same parameters in every invocation. Cases are generated with
+:func:`cases.generate.generate` (the scene table stays the one source of
+truth) and run through their own ``Allrun`` by foamlib's
+:class:`~foamlib.AsyncFoamCase` (its ``max_cpus`` bounds how many run at
+once) or, with ``--slurm``, :class:`~foamlib.AsyncSlurmFoamCase`. A failed
+case is recorded with its log tail and the others go on; a second invocation
+skips the cases that finished (and those that failed, unless asked to retry
+them) and resumes the interrupted ones.
+
+Command line::
+
+    drum-case sweep SPEC.toml [--dry-run] [--slurm] [--retry-failed]
+"""
+
+from __future__ import annotations
+
+import asyncio
+import csv
+import dataclasses
+import itertools
+import json
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from cases.generate import generate, has_results
+from cases.scene import Scene, SceneError, load_scene
+
+SPEC_KEYS = {"base", "mode", "output", "max_parallel", "axes", "set", "table"}
+
+
+@dataclass(frozen=True)
+class SweepCase:
+    """One point of a sweep."""
+
+    name: str
+    values: dict[str, Any]
+    scene: Scene
+
+
+@dataclass
+class Sweep:
+    """An expanded, validated sweep spec."""
+
+    spec_path: Path
+    output: Path
+    max_parallel: int
+    axes: dict[str, list[Any]]
+    cases: list[SweepCase] = field(default_factory=list)
+
+
+def _format(value: Any) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def case_name(values: dict[str, Any]) -> str:
+    """Stable name of a sweep point: its axis values, in axis order."""
+    return "_".join(f"{k}{_format(v)}" for k, v in values.items()).replace("/", "-")
+
+
+def _apply(base: dict[str, Any], key: str, value: Any, phase_names: list[str]) -> None:
+    """Set a scene parameter, or a phase's diameter (d_<phase>) or density (rho_<phase>)."""
+    for prefix, attr in (("d_", "diameter"), ("rho_", "density")):
+        if key.startswith(prefix) and key[len(prefix):] in phase_names:
+            phases = [dict(p) for p in base["phases"]]
+            phases[phase_names.index(key[len(prefix):])][attr] = value
+            base["phases"] = phases
+            return
+    base[key] = value
+
+
+def load_sweep(spec_path: Path) -> Sweep:
+    """Read, expand and validate a sweep spec; every case's scene is checked."""
+    spec_path = Path(spec_path)
+    try:
+        spec = tomllib.loads(spec_path.read_text())
+    except FileNotFoundError:
+        raise SceneError(f"sweep spec {spec_path} not found") from None
+    except tomllib.TOMLDecodeError as err:
+        raise SceneError(f"sweep spec {spec_path}: {err}") from None
+    unknown = set(spec) - SPEC_KEYS
+    if unknown:
+        raise SceneError(f"sweep spec {spec_path}: unknown key '{sorted(unknown)[0]}'")
+    if "base" not in spec:
+        raise SceneError(f"sweep spec {spec_path}: missing key 'base' (a scene name)")
+    axes = spec.get("axes", {})
+    if not axes:
+        raise SceneError(f"sweep spec {spec_path}: no [axes] to sweep")
+    for key, values in axes.items():
+        if not isinstance(values, list) or not values:
+            raise SceneError(f"sweep axis '{key}' must be a non-empty list of values")
+    mode = spec.get("mode", "grid")
+    if mode == "grid":
+        points = [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
+    elif mode == "list":
+        lengths = {len(v) for v in axes.values()}
+        if len(lengths) != 1:
+            raise SceneError("sweep mode 'list' needs axes of equal length, got"
+                             f" {', '.join(f'{k}: {len(v)}' for k, v in axes.items())}")
+        points = [dict(zip(axes, combo)) for combo in zip(*axes.values())]
+    else:
+        raise SceneError(f"sweep key 'mode' must be 'grid' or 'list', got {mode!r}")
+    max_parallel = spec.get("max_parallel", 1)
+    if not isinstance(max_parallel, int) or max_parallel < 1:
+        raise SceneError(f"sweep key 'max_parallel' must be a positive whole number,"
+                         f" got {max_parallel!r}")
+    table = Path(spec["table"]) if "table" in spec else None
+    base_scene = load_scene(spec["base"], **({"path": table} if table else {}))
+    base = {k: getattr(base_scene, k) for k in base_scene.__dataclass_fields__ if k != "name"}
+    base["phases"] = [dataclasses.asdict(p) for p in base_scene.phases]
+    phase_names = [p["name"] for p in base["phases"]]
+    output = (spec_path.parent / spec.get("output", f"sweeps/{spec_path.stem}")).resolve()
+    sweep = Sweep(spec_path=spec_path, output=output, max_parallel=max_parallel, axes=axes)
+    for values in points:
+        raw = dict(base)
+        for key, value in {**spec.get("set", {}), **values}.items():
+            _apply(raw, key, value, phase_names)
+        name = case_name(values)
+        try:
+            from cases.scene import from_mapping
+
+            scene = from_mapping(f"{spec['base']}_{name}".replace(".", "p"), raw)
+        except SceneError as err:
+            raise SceneError(f"sweep case '{name}': {err}") from None
+        sweep.cases.append(SweepCase(name=name, values=values, scene=scene))
+    return sweep
+
+
+def case_status(case: Path) -> dict[str, Any]:
+    """The run status a case recorded, or ``{"status": "new"}``."""
+    path = case / "postProcessing" / "run_status.json"
+    if not path.exists():
+        return {"status": "new"}
+    try:
+        return json.loads(path.read_text())
+    except ValueError:
+        return {"status": "unreadable"}
+
+
+def _log_tail(case: Path, lines: int = 15) -> str:
+    for name in ("log.Allrun", f"log.{'twoPhaseEulerFoam'}"):
+        path = case / name
+        if path.exists():
+            return "\n".join(path.read_text(errors="replace").splitlines()[-lines:])
+    return ""
+
+
+async def _run_all(sweep: Sweep, todo: list[SweepCase], slurm: bool) -> dict[str, str]:
+    from foamlib import AsyncFoamCase, AsyncSlurmFoamCase
+
+    AsyncFoamCase.max_cpus = sweep.max_parallel
+    errors: dict[str, str] = {}
+
+    async def one(point: SweepCase) -> None:
+        path = sweep.output / point.name
+        cls = AsyncSlurmFoamCase if slurm else AsyncFoamCase
+        kwargs = {"fallback": True} if slurm else {}
+        try:
+            await cls(path).run(cpus=point.scene.n_procs, log=False, **kwargs)
+        except Exception as err:    # a failed case must not stop the others
+            errors[point.name] = f"{type(err).__name__}: {err}"
+
+    await asyncio.gather(*(one(p) for p in todo))
+    return errors
+
+
+#: Statuses a new invocation leaves alone (``retry_failed`` re-runs the latter two).
+DONE, FAILED = ("finished",), ("failed", "diverged")
+
+
+def run_sweep(sweep: Sweep, slurm: bool = False, retry_failed: bool = False, out=None) -> Path:
+    """Generate what is missing, run what has not finished, write results.csv.
+
+    Finished cases are skipped; failed or diverged ones too unless
+    ``retry_failed``; interrupted ones resume from their latest time.
+    """
+    sweep.output.mkdir(parents=True, exist_ok=True)
+    todo = []
+    for point in sweep.cases:
+        path = sweep.output / point.name
+        status = case_status(path)
+        if status["status"] in DONE or (status["status"] in FAILED and not retry_failed):
+            continue
+        if not (path / "scene.json").exists() or not has_results(path):
+            generate(point.scene, path, force=True)
+        todo.append(point)
+    if out is not None:
+        print(f"sweep {sweep.spec_path.name}: {len(sweep.cases)} cases, {len(todo)} to run,"
+              f" {sweep.max_parallel} at once, in {sweep.output}", file=out, flush=True)
+    errors = asyncio.run(_run_all(sweep, todo, slurm)) if todo else {}
+    return write_results(sweep, errors)
+
+
+def write_results(sweep: Sweep, errors: dict[str, str] | None = None) -> Path:
+    """One row per case: axis values, status, wall time, final bed measures."""
+    errors = errors or {}
+    rows = []
+    for point in sweep.cases:
+        path = sweep.output / point.name
+        status = case_status(path)
+        row: dict[str, Any] = {"case": point.name, **point.values,
+                               "status": status.get("status"),
+                               "sim_time_s": status.get("sim_time"),
+                               "wall_s": status.get("wall_seconds_total"),
+                               "message": status.get("message", "")}
+        if point.name in errors or row["status"] != "finished":
+            row["message"] = (row["message"] or errors.get(point.name, "")).strip()
+            row["log_tail"] = _log_tail(path)
+        bed = path / "postProcessing" / "bed.csv"
+        if bed.exists():
+            last = list(csv.DictReader(open(bed)))[-1:]
+            if last:
+                row.update(angle_deg=last[0]["angle_deg"], max_solids=last[0]["max_solids"])
+        rows.append(row)
+    keys: list[str] = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    table = sweep.output / "results.csv"
+    with open(table, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    return table

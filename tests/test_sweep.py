@@ -1,0 +1,80 @@
+"""Sweep specs: validation, expansion, stable names, and a real 3-case sweep."""
+
+from __future__ import annotations
+
+import csv
+import io
+
+import pytest
+
+from cases.scene import SceneError
+from cases.sweep import case_name, load_sweep, run_sweep
+
+from conftest import requires_openfoam
+
+
+def spec(tmp_path, text: str):
+    path = tmp_path / "spec.toml"
+    path.write_text(text)
+    return path
+
+
+def test_grid_and_list_expansion_with_stable_names(tmp_path):
+    grid = load_sweep(spec(tmp_path, 'base = "monodisperse"\n[axes]\nfill = [0.1, 0.2]\n'
+                                     'rpm = [2.0, 5.0, 8.0]\n'))
+    assert len(grid.cases) == 6
+    assert grid.cases[0].name == "fill0.1_rpm2"
+    assert grid.cases[0].scene.fill == 0.1 and grid.cases[0].scene.rpm == 2.0
+    lst = load_sweep(spec(tmp_path, 'base = "monodisperse"\nmode = "list"\n[axes]\n'
+                                    'fill = [0.1, 0.2]\nd_particles = [5e-4, 2e-3]\n'))
+    assert [c.name for c in lst.cases] == ["fill0.1_d_particles0.0005", "fill0.2_d_particles0.002"]
+    assert lst.cases[1].scene.phases[0].diameter == 2e-3
+    assert case_name({"fill": 0.1, "rpm": 2.0}) == "fill0.1_rpm2"
+
+
+@pytest.mark.parametrize("text, message", [
+    ('base = "monodisperse"\n[axes]\nfill = [0.1, 1.2]\n', "'fill'"),
+    ('base = "monodisperse"\n[axes]\nfil = [0.1]\n', "'fil'"),
+    ('base = "monodisperse"\n[axes]\nd_particles = [-1e-3]\n', "'phases[0].diameter'"),
+    ('base = "monodisperse"\nmode = "list"\n[axes]\nfill = [0.1, 0.2]\nrpm = [2.0]\n', "equal length"),
+    ('base = "monodisperse"\n[axes]\nfill = []\n', "non-empty"),
+    ('base = "nosuchscene"\n[axes]\nfill = [0.1]\n', "nosuchscene"),
+    ('base = "monodisperse"\ncolour = 1\n[axes]\nfill = [0.1]\n', "'colour'"),
+    ('[axes]\nfill = [0.1]\n', "'base'"),
+])
+def test_bad_specs_name_the_problem(tmp_path, text, message):
+    with pytest.raises(SceneError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        load_sweep(spec(tmp_path, text))
+
+
+@requires_openfoam
+@pytest.mark.openfoam
+def test_sweep_records_a_failure_runs_the_rest_and_resumes(tmp_path):
+    path = spec(tmp_path, '''base = "monodisperse"
+mode = "list"
+output = "out"
+max_parallel = 2
+[axes]
+fill = [0.10, 0.15, 0.20]
+viscosity_model = ["Gidaspow", "Gidaspow", "NoSuchModel"]
+[set]
+cells = 1400
+end_time = 0.02
+write_interval = 0.01
+''')
+    sweep = load_sweep(path)
+    table = run_sweep(sweep)
+    rows = {r["case"]: r for r in csv.DictReader(open(table))}
+    assert len(rows) == 3
+    broken = "fill0.2_viscosity_modelNoSuchModel"
+    assert rows[broken]["status"] in ("failed", "diverged")
+    assert "NoSuchModel" in rows[broken]["log_tail"] + rows[broken]["message"]
+    for name in rows:
+        if name != broken:
+            assert rows[name]["status"] == "finished", rows[name]
+            assert float(rows[name]["sim_time_s"]) == pytest.approx(0.02)
+    logs = {p: p.stat().st_mtime for p in (tmp_path / "out").glob("*/log.twoPhaseEulerFoam")}
+    out = io.StringIO()
+    run_sweep(load_sweep(path), out=out)
+    assert "0 to run" in out.getvalue()
+    assert {p: p.stat().st_mtime for p in logs} == logs
