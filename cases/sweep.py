@@ -4,7 +4,8 @@ Spec (TOML)::
 
     base = "monodisperse"          # a scene of cases/scenes.toml
     mode = "grid"                  # every combination of the axes; "list": i-th values together
-    output = "sweeps/fill_rpm"     # where the cases go (relative to the spec file)
+    output = "fill_rpm"            # where the cases go, relative to the spec file
+                                   # (default: the spec's name beside it)
     max_parallel = 2               # cases running at once (cores)
 
     [axes]                         # scene parameters, or d_<phase> / rho_<phase>
@@ -127,7 +128,7 @@ def load_sweep(spec_path: Path) -> Sweep:
     base = {k: getattr(base_scene, k) for k in base_scene.__dataclass_fields__ if k != "name"}
     base["phases"] = [dataclasses.asdict(p) for p in base_scene.phases]
     phase_names = [p["name"] for p in base["phases"]]
-    output = (spec_path.parent / spec.get("output", f"sweeps/{spec_path.stem}")).resolve()
+    output = (spec_path.parent / spec.get("output", spec_path.stem)).resolve()
     sweep = Sweep(spec_path=spec_path, output=output, max_parallel=max_parallel, axes=axes)
     for values in points:
         raw = dict(base)

@@ -78,3 +78,12 @@ write_interval = 0.01
     run_sweep(load_sweep(path), out=out)
     assert "0 to run" in out.getvalue()
     assert {p: p.stat().st_mtime for p in logs} == logs
+
+
+def test_the_example_specs_are_valid():
+    from pathlib import Path
+
+    specs = sorted((Path(__file__).resolve().parent.parent / "cases" / "sweeps").glob("*.toml"))
+    assert specs
+    for path in specs:
+        assert load_sweep(path).cases
