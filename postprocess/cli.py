@@ -4,6 +4,8 @@
     drum-post map CASE [--time T]
     drum-post indices CASE [--window 0.01 | --cells] [--threshold 0.3] [--tol 0.01]
                            [--phases SMALL LARGE]
+    drum-post compare CASE_A CASE_B [--time T] [--map OUT.png]
+    drum-post montage CASE [CASE ...] -o OUT.png [--time T] [--label KEY ...]
 """
 
 from __future__ import annotations
@@ -38,6 +40,17 @@ def main(argv: list[str] | None = None) -> int:
                     help="total solids fraction above which a sample is bed (default 0.3)")
     ix.add_argument("--tol", type=float, default=0.01, help="steady-state tolerance per revolution")
     ix.add_argument("--phases", nargs=2, metavar=("SMALL", "LARGE"))
+    cp = sub.add_parser("compare", help="L1/L2 differences of the solids fractions of two cases")
+    cp.add_argument("case_a", type=Path)
+    cp.add_argument("case_b", type=Path)
+    cp.add_argument("--time", type=float, help="time to compare (default: each case's latest)")
+    cp.add_argument("--map", type=Path, help="write a difference map (same mesh only)")
+    mo = sub.add_parser("montage", help="maps of several cases side by side, one colour scale")
+    mo.add_argument("cases", type=Path, nargs="+")
+    mo.add_argument("-o", "--output", type=Path, required=True)
+    mo.add_argument("--time", type=float)
+    mo.add_argument("--label", nargs="*", help="parameters in the panel titles (default: those"
+                                               " that differ)")
     args = parser.parse_args(argv)
     try:
         if args.command == "report":
@@ -91,6 +104,28 @@ def main(argv: list[str] | None = None) -> int:
                                     tol=args.tol, out=sys.stdout)
             print(summary_line(summary))
             print(f"-> {args.case}/postProcessing/indices.csv, indices.png, indices_summary.json")
+        elif args.command == "compare":
+            from postprocess.compare import compare, difference_map
+            from postprocess.io import DrumCase
+
+            a, b = DrumCase(args.case_a), DrumCase(args.case_b)
+
+            def pick(case):
+                times = case.times()
+                if not times:
+                    raise CaseError(f"{case.path}: no complete written time")
+                return times[-1] if args.time is None else min(times, key=lambda t: abs(t - args.time))
+
+            ta, tb = pick(a), pick(b)
+            for d in compare(a, b, ta, tb):
+                print(f"{d.field:20s} L1 = {d.l1:.6g}  L2 = {d.l2:.6g}  (on {d.on})")
+            if args.map:
+                print(difference_map(a, b, ta, tb, args.map))
+        elif args.command == "montage":
+            from postprocess.compare import montage
+            from postprocess.io import DrumCase
+
+            print(montage([DrumCase(c) for c in args.cases], args.output, args.time, args.label))
     except (CaseError, BedError) as err:
         print(f"drum-post: error: {err}", file=sys.stderr)
         return 2
