@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import shutil
+import sys
 import subprocess
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
+# scripts/ holds drivers that tests exercise too (stability, benchmarks)
+sys.path.insert(0, str(ROOT / "scripts"))
 
 
 def have_openfoam() -> bool:

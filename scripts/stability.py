@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""Stability suite: hard variants of the monodisperse drum, and their health checks.
+
+Each hard case is the monodisperse scene with a few parameters changed
+(``HARD_CASES``). It runs for ``--sim-time`` seconds (or ``--revolutions``)
+on the coarse mesh, and every written time is checked for:
+
+- no NaN in the solids fractions, velocities and granular temperature;
+- ``max sum(alpha_s) <= alphaMax + 0.01``;
+- solids mass drift below 1e-6 (relative, per phase);
+- a bounded granular temperature (``Theta <= 100`` m2/s2, the model's cap).
+
+Prints one row per case and writes the table as CSV. The short version of
+every case runs in CI (tests/test_stability.py).
+
+Usage::
+
+    python scripts/stability.py [--sim-time 0.3 | --revolutions 2] [--only NAME ...]
+        [-o docs/results/stability.csv]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import math
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from cases.generate import generate
+from cases.run import run_case
+from cases.scene import load_scene
+from postprocess.io import DrumCase
+
+#: name -> overrides of the monodisperse scene (one solid phase: the
+#: bidisperse hard cases, size ratio 10 and density ratio 4, need the
+#: multi-solid library)
+HARD_CASES: dict[str, dict] = {
+    "fill 30 %": {"fill": 0.30},
+    "10 rpm": {"rpm": 10.0},
+    "30 rpm": {"rpm": 30.0},
+    "packed at alphaMax": {"alpha_initial": 0.6199},
+    "restitution 0.7": {"restitution": 0.7},
+    "restitution 0.99": {"restitution": 0.99},
+    "175 um only": {"phases": [{"name": "particles", "diameter": 175e-6, "density": 1760.0}]},
+    "700 cells": {"cells": 700},
+}
+
+THETA_CAP = 100.0
+DRIFT_LIMIT = 1e-6
+PACKING_MARGIN = 0.01
+
+
+def check(case: Path) -> dict:
+    """Health of every written time of a run case."""
+    c = DrumCase(case)
+    times = c.times(complete_for=tuple(f"alpha.{p}" for p in c.solid_phases))
+    alpha_max = float(c.scene["alpha_max"])
+    nan, worst_pack, theta_max = False, 0.0, 0.0
+    m0 = None
+    drift = 0.0
+    for t in times:
+        alphas = {p: c.field(f"alpha.{p}", t) for p in c.solid_phases}
+        fields = list(alphas.values())
+        for p in c.solid_phases:
+            for name in (f"U.{p}", f"Theta.{p}"):
+                try:
+                    fields.append(c.field(name, t))
+                except Exception:
+                    pass
+            try:
+                theta_max = max(theta_max, float(np.max(c.field(f"Theta.{p}", t))))
+            except Exception:
+                pass
+        nan |= not all(np.isfinite(f).all() for f in fields)
+        worst_pack = max(worst_pack, float(sum(alphas.values()).max()))
+        masses = {p: float(np.sum(a * c.mesh.volumes)) for p, a in alphas.items()}
+        m0 = m0 or masses
+        drift = max(drift, max(abs(masses[p] / m0[p] - 1) for p in masses))
+    return {"times": len(times), "last_time_s": times[-1] if times else math.nan, "nan": nan,
+            "max_solids": worst_pack, "packing_ok": worst_pack <= alpha_max + PACKING_MARGIN,
+            "mass_drift": drift, "mass_ok": drift < DRIFT_LIMIT,
+            "theta_max": theta_max, "theta_ok": theta_max < THETA_CAP}
+
+
+def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
+                  write_interval: float | None = None) -> dict:
+    """Generate, mesh, run and check one hard case."""
+    overrides = {"cells": cells, **HARD_CASES[name]}
+    scene = load_scene("monodisperse", end_time=sim_time,
+                       write_interval=write_interval or sim_time / 3, **overrides)
+    case = workdir / "".join(ch if ch.isalnum() else "_" for ch in name)
+    generate(scene, case)
+    subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
+    rc = run_case(case, progress_every=600, out=io.StringIO())
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    row = {"case": name, "overrides": json.dumps(HARD_CASES[name]),
+           "status": status["status"], "message": status["message"] if rc else "",
+           "sim_time_s": status["sim_time"], "wall_s": round(status["wall_seconds_total"], 1)}
+    row.update(check(case))
+    row["healthy"] = (rc == 0 and not row["nan"] and row["packing_ok"] and row["mass_ok"]
+                      and row["theta_ok"])
+    return row
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sim-time", type=float, default=0.3)
+    parser.add_argument("--revolutions", type=float, help="run this many revolutions instead")
+    parser.add_argument("--only", nargs="*")
+    parser.add_argument("-o", "--output", type=Path)
+    args = parser.parse_args(argv)
+    names = [n for n in HARD_CASES if not args.only or n in args.only]
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="stability_") as tmp:
+        for name in names:
+            rpm = HARD_CASES[name].get("rpm", 2.0)
+            sim = args.revolutions * 60.0 / rpm if args.revolutions else args.sim_time
+            row = run_hard_case(name, sim, Path(tmp))
+            rows.append(row)
+            print(" | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row.values()),
+                  flush=True)
+    if args.output:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        with open(args.output, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+    return 0 if all(r["healthy"] for r in rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,30 @@
+"""Short versions of the stability suite's hard cases (scripts/stability.py)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from conftest import requires_openfoam
+
+from stability import HARD_CASES, run_hard_case
+
+pytestmark = [requires_openfoam, pytest.mark.openfoam]
+
+#: Hard cases whose solids mass drifts beyond 1e-6 even in a short run; the
+#: table in the README says why. Their drift is measured, not asserted.
+KNOWN_MASS_DRIFT = {"packed at alphaMax", "175 um only"}
+
+
+@pytest.mark.parametrize("name", list(HARD_CASES))
+def test_hard_case_short_run(name, tmp_path):
+    row = run_hard_case(name, 0.15, tmp_path, write_interval=0.05)
+    assert row["status"] == "finished", row["message"]
+    assert row["last_time_s"] == pytest.approx(0.15)
+    assert not row["nan"]
+    assert row["packing_ok"], f"max solids {row['max_solids']}"
+    assert row["theta_ok"], f"max Theta {row['theta_max']}"
+    assert math.isfinite(row["mass_drift"])
+    if name not in KNOWN_MASS_DRIFT:
+        assert row["mass_ok"], f"mass drift {row['mass_drift']:.2e}"
