@@ -19,9 +19,21 @@ from conftest import requires_openfoam, run
 pytestmark = [requires_openfoam, pytest.mark.openfoam]
 
 
-def test_solver_is_the_safe_flag_rebuild():
-    path = shutil.which("twoPhaseEulerFoam")
-    assert path is not None and not path.startswith("/usr/bin"), path
+@pytest.mark.parametrize("solver, libs", [
+    ("twoPhaseEulerFoam", ("libphaseCompressibleTurbulenceModels", "libcompressibleTwoPhaseSystem")),
+    ("reactingMultiphaseEulerFoam", ("libreactingPhaseSystem", "libreactingMultiphaseSystem",
+                                     "libmultiphaseReactingTurbulenceModels")),
+])
+def test_solvers_and_their_libraries_are_the_safe_flag_rebuild(solver, libs):
+    import os
+    import subprocess
+
+    path = shutil.which(solver)
+    assert path is not None and path.startswith(os.environ["FOAM_APPBIN"]), path
+    ldd = subprocess.run(["ldd", path], capture_output=True, text=True, check=True).stdout
+    for lib in libs:
+        line = next(l for l in ldd.splitlines() if lib + ".so" in l)
+        assert os.environ["FOAM_LIBBIN"] in line, line
 
 
 def test_empty_closed_drum_at_rest_stays_at_rest(coarse_case, tmp_path):
