@@ -44,6 +44,7 @@ from typing import Any
 
 from cases.generate import generate, has_results
 from cases.scene import Scene, SceneError, load_scene
+from postprocess.tables import write_table
 
 SPEC_KEYS = {"base", "mode", "output", "max_parallel", "axes", "set", "table"}
 
@@ -231,12 +232,4 @@ def write_results(sweep: Sweep, errors: dict[str, str] | None = None) -> Path:
             if last:
                 row.update(angle_deg=last[0]["angle_deg"], max_solids=last[0]["max_solids"])
         rows.append(row)
-    keys: list[str] = []
-    for r in rows:
-        keys += [k for k in r if k not in keys]
-    table = sweep.output / "results.csv"
-    with open(table, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=keys)
-        w.writeheader()
-        w.writerows(rows)
-    return table
+    return write_table(sweep.output / "results.csv", rows)

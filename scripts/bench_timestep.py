@@ -15,7 +15,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import csv
 import io
 import json
 import shutil
@@ -26,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from cases.generate import generate
+from postprocess.tables import write_table
 from cases.run import run_case
 from cases.scene import load_scene
 from postprocess.io import DrumCase
@@ -95,11 +95,7 @@ def main(argv: list[str] | None = None) -> int:
     for r in rows:
         print(" | ".join(f"{r[k]:.4g}" if isinstance(r[k], float) else str(r[k]) for k in keys))
     if args.output:
-        args.output.parent.mkdir(parents=True, exist_ok=True)
-        with open(args.output, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=keys)
-            w.writeheader()
-            w.writerows(rows)
+        write_table(args.output, rows)
     return 0
 
 

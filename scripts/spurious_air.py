@@ -24,7 +24,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import csv
 import io
 import subprocess
 import sys
@@ -35,6 +34,7 @@ import numpy as np
 from foamlib import FoamFile
 
 from cases.generate import generate
+from postprocess.tables import write_table
 from cases.run import run_case
 from cases.scene import load_scene
 
@@ -100,11 +100,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{name:26s} t = {t:4.2f} s  max |U.air| = {air:6.3f} m/s"
                       f"  freeboard solids = {dust:.1e}", flush=True)
     if args.output:
-        args.output.parent.mkdir(parents=True, exist_ok=True)
-        with open(args.output, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        write_table(args.output, rows)
     return 0
 
 

@@ -22,7 +22,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import csv
 import io
 import json
 import math
@@ -34,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from cases.generate import generate
+from postprocess.tables import write_table
 from cases.run import run_case
 from cases.scene import load_scene
 from postprocess.io import DrumCase
@@ -127,11 +127,7 @@ def main(argv: list[str] | None = None) -> int:
             print(" | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row.values()),
                   flush=True)
     if args.output:
-        args.output.parent.mkdir(parents=True, exist_ok=True)
-        with open(args.output, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        write_table(args.output, rows)
     return 0 if all(r["healthy"] for r in rows) else 1
 
 
