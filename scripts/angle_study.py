@@ -38,6 +38,7 @@ VARIANTS: dict[str, dict] = {
     "table defaults": {},
     "friction from 0.35": {"alpha_min_friction": 0.35},
     "friction from 0.45": {"alpha_min_friction": 0.45},
+    "friction from 0.25": {"alpha_min_friction": 0.25},
     "restitution 0.8": {"restitution": 0.8},
     "equilibrium Theta": {"equilibrium": True},
     "maxCo 0.5": {"max_co": 0.5},
