@@ -44,3 +44,17 @@ def test_debian_solver_binary_is_refused(monkeypatch, tmp_path):
         check_solver("twoPhaseEulerFoam")
     monkeypatch.setenv("FOAM_APPBIN", str(fake))
     assert check_solver("twoPhaseEulerFoam") == str(fake / "twoPhaseEulerFoam")
+
+
+def test_results_table_lists_every_committed_summary(capsys):
+    from pathlib import Path
+
+    import results_table
+
+    root = Path(__file__).resolve().parent.parent / "docs" / "results"
+    summaries = list(root.glob("*/summary.json"))
+    assert summaries
+    assert results_table.main([str(root)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 2 + len(summaries)
+    assert all(line.count("|") == lines[0].count("|") for line in lines)
