@@ -70,8 +70,6 @@ def scene_values(scene: Scene) -> dict[str, str]:
         bed_solid_values="\n".join(
             f"            volScalarFieldValue alpha.{p.name} "
             f"{_foam(scene.alpha_initial * p.fraction)}" for p in solids),
-        max_delta_t=_foam(scene.max_delta_t),
-        write_interval=_foam(scene.write_interval),
     )
     if len(solids) == 1:
         # Two-phase templates name their one solid in case-wide files.

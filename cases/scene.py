@@ -158,9 +158,6 @@ class Scene:
 
         return grid_counts(self.cells)
 
-    def with_values(self, **values: Any) -> "Scene":
-        """A copy with some parameters replaced (and validated again)."""
-        return from_mapping(self.name, {**_as_mapping(self), **values})
 
 
 def _segment_angle(area_fraction: float) -> float:
@@ -316,9 +313,11 @@ def validate(scene: Scene) -> None:
                          f" {scene.write_format!r}")
     if scene.cells < 200:
         raise SceneError(f"parameter 'cells' = {scene.cells} is too few for a drum (200 at least)")
+    from mesh.drum_mesh import CORE_RATIO
+
     nc, nr = scene.mesh_counts
-    # Radial cell size in the ring; the bed must span several of them.
-    dr = scene.drum_radius * (1.0 - 0.55) / nr
+    # Radial cell size in the ring (core corner to wall); the bed must span several.
+    dr = scene.drum_radius * (1.0 - CORE_RATIO) / nr
     if scene.bed_depth / dr < MIN_CELLS_ACROSS_BED:
         raise SceneError(
             f"parameter 'cells' = {scene.cells} cannot resolve the bed: its depth"

@@ -43,7 +43,7 @@ from pathlib import Path
 from typing import Any
 
 from cases.generate import generate, has_results
-from cases.scene import Scene, SceneError, load_scene
+from cases.scene import Scene, SceneError, from_mapping, load_scene
 from postprocess.tables import write_table
 
 SPEC_KEYS = {"base", "mode", "output", "max_parallel", "axes", "set", "table"}
@@ -137,8 +137,6 @@ def load_sweep(spec_path: Path) -> Sweep:
             _apply(raw, key, value, phase_names)
         name = case_name(values)
         try:
-            from cases.scene import from_mapping
-
             scene = from_mapping(f"{spec['base']}_{name}".replace(".", "p"), raw)
         except SceneError as err:
             raise SceneError(f"sweep case '{name}': {err}") from None
@@ -157,8 +155,8 @@ def case_status(case: Path) -> dict[str, Any]:
         return {"status": "unreadable"}
 
 
-def _log_tail(case: Path, lines: int = 15) -> str:
-    for name in ("log.Allrun", f"log.{'twoPhaseEulerFoam'}"):
+def _log_tail(case: Path, solver: str, lines: int = 15) -> str:
+    for name in (f"log.{solver}", "log.Allrun"):
         path = case / name
         if path.exists():
             return "\n".join(path.read_text(errors="replace").splitlines()[-lines:])
@@ -225,7 +223,7 @@ def write_results(sweep: Sweep, errors: dict[str, str] | None = None) -> Path:
                                "message": status.get("message", "")}
         if point.name in errors or row["status"] != "finished":
             row["message"] = (row["message"] or errors.get(point.name, "")).strip()
-            row["log_tail"] = _log_tail(path)
+            row["log_tail"] = _log_tail(path, point.scene.solver)
         bed = path / "postProcessing" / "bed.csv"
         if bed.exists():
             last = list(csv.DictReader(open(bed)))[-1:]

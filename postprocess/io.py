@@ -97,10 +97,9 @@ def read_plane_mesh(case: Path, patch: str = "back") -> PlaneMesh:
     polygons: list[np.ndarray] = [np.empty((0, 2))] * n_cells
     for face in range(start, start + n):
         polygons[owner[face]] = points[faces[face], :2]
-    xy = np.array([p for p in polygons], dtype=object)
     areas = np.empty(n_cells)
     centres = np.empty((n_cells, 2))
-    for i, poly in enumerate(xy):
+    for i, poly in enumerate(polygons):
         x, y = poly[:, 0], poly[:, 1]
         xn, yn = np.roll(x, -1), np.roll(y, -1)
         cross = x * yn - xn * y
@@ -115,7 +114,7 @@ def read_plane_mesh(case: Path, patch: str = "back") -> PlaneMesh:
         wall_points = points[ids, :2]
     else:
         wall_points = np.empty((0, 2))
-    return PlaneMesh(polygons=list(polygons), centres=centres, areas=areas, depth=depth,
+    return PlaneMesh(polygons=polygons, centres=centres, areas=areas, depth=depth,
                      wall_points=wall_points)
 
 

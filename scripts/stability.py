@@ -25,6 +25,7 @@ import argparse
 import io
 import json
 import math
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -90,13 +91,22 @@ def check(case: Path) -> dict:
 
 
 def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
-                  write_interval: float | None = None) -> dict:
-    """Generate, mesh, run and check one hard case."""
+                  write_interval: float | None = None, mesh_from: Path | None = None) -> dict:
+    """Generate, mesh, run and check one hard case.
+
+    ``mesh_from``: a meshed case whose mesh is reused when it has the hard
+    case's cell count (the initial fields are still set per case).
+    """
     overrides = {"cells": cells, **HARD_CASES[name]}
     scene = load_scene("monodisperse", end_time=sim_time,
                        write_interval=write_interval or sim_time / 3, **overrides)
     case = workdir / "".join(ch if ch.isalnum() else "_" for ch in name)
     generate(scene, case)
+    if mesh_from is not None and json.loads((mesh_from / "scene.json").read_text())[
+            "derived"]["mesh_cells"] == json.loads((case / "scene.json").read_text())[
+            "derived"]["mesh_cells"]:
+        shutil.copytree(mesh_from / "constant" / "polyMesh", case / "constant" / "polyMesh")
+    # meshes if there is no mesh yet, then sets the initial bed
     subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
     rc = run_case(case, progress_every=600, out=io.StringIO())
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())

@@ -18,8 +18,8 @@ KNOWN_MASS_DRIFT = {"packed at alphaMax", "175 um only"}
 
 
 @pytest.mark.parametrize("name", list(HARD_CASES))
-def test_hard_case_short_run(name, tmp_path):
-    row = run_hard_case(name, 0.15, tmp_path, write_interval=0.05)
+def test_hard_case_short_run(name, tmp_path, coarse_case):
+    row = run_hard_case(name, 0.15, tmp_path, write_interval=0.05, mesh_from=coarse_case)
     assert row["status"] == "finished", row["message"]
     assert row["last_time_s"] == pytest.approx(0.15)
     assert not row["nan"]
