@@ -1,6 +1,8 @@
 """Case generator: a scene's parameters + the solver's template -> an OpenFOAM case.
 
-The template (``cases/template/<solver>/``) holds real OpenFOAM files with
+The template is ``cases/template/common/`` (the files every solver shares)
+overlaid by ``cases/template/<solver>/`` (the files that differ: the phase
+system and the granular model); both hold real OpenFOAM files with
 ``@name@`` placeholders. Files with ``SOLID`` in their name are written once
 per granular phase (``alpha.SOLID`` -> ``alpha.small``, ``alpha.large``).
 Nothing is written until the scene has been validated, and an existing case
@@ -71,10 +73,43 @@ def scene_values(scene: Scene) -> dict[str, str]:
             f"            volScalarFieldValue alpha.{p.name} "
             f"{_foam(scene.alpha_initial * p.fraction)}" for p in solids),
     )
+    if scene.solver == "reactingMultiphaseEulerFoam":
+        values["libs_entry"] = ('// the multi-solid kinetic theory of src/ (on LD_LIBRARY_PATH)\n'
+                                'libs            ("libmultiSolidKineticTheory.so");')
+        values.update(multiphase_values(scene))
+    else:
+        values["libs_entry"] = ""
     if len(solids) == 1:
         # Two-phase templates name their one solid in case-wide files.
         values.update(phase_values(scene, 0))
     return values
+
+
+def multiphase_values(scene: Scene) -> dict[str, str]:
+    """The per-phase and per-pair blocks of an N-phase ``phaseProperties``.
+
+    Each block is a template file of ``<solver>/_blocks/`` rendered once per
+    granular phase (or pair of granular phases) and joined.
+    """
+    blocks = TEMPLATES / scene.solver / "_blocks"
+    base = {k: _foam(getattr(scene, k)) for k in ("alpha_max", "solid_friction_coefficient")}
+
+    def each(block: str, values: list[dict[str, str]]) -> str:
+        src = blocks / block
+        text = src.read_text()
+        return "".join(render(text, {**base, **v}, src) for v in values).rstrip("\n")
+
+    phases = [phase_values(scene, i) for i in range(len(scene.phases))]
+    names = [p.name for p in scene.phases]
+    pairs = [{"phase_a": a, "phase_b": b} for i, a in enumerate(names) for b in names[i + 1:]]
+    return {
+        "n_solids": str(len(names)),
+        "solid_names": " ".join(names),
+        "solid_phase_dicts": each("solidPhase", phases) + "\n",
+        "gas_solid_drag": each("gasSolidDrag", phases),
+        "solid_solid_drag": each("solidSolidDrag", pairs) if scene.solid_solid_drag else "",
+        "heat_transfer": each("heatTransfer", phases),
+    }
 
 
 def phase_values(scene: Scene, index: int) -> dict[str, str]:
@@ -126,9 +161,9 @@ def generate(scene: Scene, case: Path, force: bool = False) -> Path:
         The case directory.
     """
     case = Path(case)
-    template = TEMPLATES / scene.solver
-    if not template.is_dir():
-        raise SceneError(f"parameter 'solver': no template {template}")
+    layers = [TEMPLATES / "common", TEMPLATES / scene.solver]
+    if not layers[1].is_dir():
+        raise SceneError(f"parameter 'solver': no template {layers[1]}")
     if case.exists() and any(case.iterdir()):
         if has_results(case):
             raise SceneError(f"{case} already holds results; not overwriting them"
@@ -137,10 +172,11 @@ def generate(scene: Scene, case: Path, force: bool = False) -> Path:
             raise SceneError(f"{case} exists; use --force to regenerate it")
     values = scene_values(scene)
     rendered: dict[Path, str] = {}
-    for src in sorted(template.rglob("*")):
-        if src.is_dir():
-            continue
-        rel = src.relative_to(template)
+    # The solver's layer replaces a common file of the same path.
+    sources = {src.relative_to(layer): src for layer in layers
+               for src in sorted(layer.rglob("*"))
+               if src.is_file() and not src.relative_to(layer).parts[0].startswith("_")}
+    for rel, src in sorted(sources.items()):
         text = src.read_text()
         if "SOLID" in rel.name:
             for i in range(len(scene.phases)):

@@ -20,7 +20,25 @@ from typing import Any
 
 SCENES_FILE = Path(__file__).with_name("scenes.toml")
 
-SOLVERS = ("twoPhaseEulerFoam",)
+SOLVERS = ("twoPhaseEulerFoam", "reactingMultiphaseEulerFoam")
+#: Closures each solver's kinetic theory offers (v1912's own for the
+#: two-phase solver; src/multiSolidKineticTheory for the N-phase one).
+SOLVER_MODELS = {
+    "twoPhaseEulerFoam": {
+        "radial_model": ("SinclairJackson", "CarnahanStarling", "LunSavage"),
+        "viscosity_model": ("Gidaspow", "Syamlal", "HrenyaSinclair", "none"),
+        "conductivity_model": ("Gidaspow", "Syamlal", "HrenyaSinclair"),
+        "granular_pressure_model": ("Lun", "SyamlalRogersOBrien"),
+        "frictional_stress_model": ("JohnsonJacksonSchaeffer", "JohnsonJackson", "Schaeffer"),
+    },
+    "reactingMultiphaseEulerFoam": {
+        "radial_model": ("SinclairJackson", "CarnahanStarling", "MaAhmadi"),
+        "viscosity_model": ("Gidaspow",),
+        "conductivity_model": ("Gidaspow",),
+        "granular_pressure_model": ("Lun",),
+        "frictional_stress_model": ("JohnsonJacksonSchaeffer",),
+    },
+}
 FILL_DEFINITIONS = ("height", "volume")
 AIR_EQUATIONS_OF_STATE = ("adiabaticPerfectFluid", "perfectGas")
 #: Cells across the bed depth below which the bed is not resolved.
@@ -88,6 +106,10 @@ class Scene:
     friction_angle: float = 28.5
     friction_alpha_delta_min: float = 0.05
     max_nut: float = 1000.0
+    # multi-solid library only (reactingMultiphaseEulerFoam)
+    dilatation_dissipation: bool = True
+    solid_solid_drag: bool = True
+    solid_friction_coefficient: float = 0.0
     air_viscosity: float = 1.84e-5
     air_equation_of_state: str = "adiabaticPerfectFluid"
     # numerics
@@ -276,6 +298,13 @@ def validate(scene: Scene) -> None:
     if scene.solver == "twoPhaseEulerFoam" and len(scene.phases) != 1:
         raise SceneError("parameter 'phases': twoPhaseEulerFoam takes exactly one solid"
                          f" phase, got {len(scene.phases)}")
+    for key, allowed in SOLVER_MODELS[scene.solver].items():
+        if getattr(scene, key) not in allowed:
+            raise SceneError(f"parameter '{key}' = {getattr(scene, key)!r} is not available"
+                             f" with {scene.solver}; choose one of {allowed}")
+    if scene.solid_friction_coefficient < 0:
+        raise SceneError("parameter 'solid_friction_coefficient' must not be negative, got"
+                         f" {scene.solid_friction_coefficient}")
     names = [p.name for p in scene.phases]
     if len(set(names)) != len(names):
         raise SceneError(f"parameter 'phases': phase names repeat: {names}")

@@ -1,0 +1,377 @@
+/*---------------------------------------------------------------------------*\
+  =========                 |
+  \\      /  F ield         | OpenFOAM: The Open Source CFD Toolbox
+   \\    /   O peration     |
+    \\  /    A nd           | www.openfoam.com
+     \\/     M anipulation  |
+-------------------------------------------------------------------------------
+    Copyright (C) 2011-2018 OpenFOAM Foundation
+    Modified for drum-ktgf (2026): see "Changes" below.
+-------------------------------------------------------------------------------
+License
+    This file is part of OpenFOAM, adapted for drum-ktgf.
+
+    OpenFOAM is free software: you can redistribute it and/or modify it
+    under the terms of the GNU General Public License as published by
+    the Free Software Foundation, either version 3 of the License, or
+    (at your option) any later version.
+
+    OpenFOAM is distributed in the hope that it will be useful, but WITHOUT
+    ANY WARRANTY; without even the implied warranty of MERCHANTABILITY or
+    FITNESS FOR A PARTICULAR PURPOSE.  See the GNU General Public License
+    for more details.
+
+    You should have received a copy of the GNU General Public License
+    along with OpenFOAM.  If not, see <http://www.gnu.org/licenses/>.
+
+Class
+    Foam::RASModels::multiSolidKineticTheoryModel
+
+Description
+    Kinetic theory of granular flow for one granular phase of a mixture of
+    granular phases in reactingMultiphaseEulerFoam. Every granular phase
+    selects this model; together they form the mixture.
+
+    Continuous phase: named by "continuousPhase" in the coefficients. Every
+    other phase of the system is a granular phase and must select this model
+    too; its instance is found in the registry (turbulenceProperties.<phase>).
+
+    Closures (reference study, seeds/003, eq numbers there):
+    - radial distribution g0_ij on the total solids fraction alpha_s with one
+      packing limit alphaMax: run-time selected (mixtureRadialModel);
+    - collisional pressure, eq 7,
+          P_s = alpha_s rho_s Theta_s
+              + sum_n 2 (d_ns/d_s)^3 (1 + e_ns) g0_ns alpha_n alpha_s rho_s Theta_s
+      with d_ns = (d_n + d_s)/2 and e_ns = (e_n + e_s)/2;
+    - bulk viscosity, eq 8, with g0_ss;
+    - shear viscosity: Gidaspow (1994) with g0_ss. The study's eq 9 prints the
+      collisional term with alpha_s^2 but the kinetic term without the alpha_s
+      that makes it a phase-weighted viscosity; the form here is Gidaspow's as
+      in Fluent and v1912 (the study's eq 9 times alpha_s in its kinetic part);
+    - conductivity of granular energy: Gidaspow (1994) with g0_ss;
+    - dissipation, eq 15, with its dilatation term (switch
+      "dilatationDissipation", default on; v1912 omits it);
+    - exchange with the continuous phase: eq 18, Phi = -3 K_gs Theta, and the
+      Gidaspow production 0.25 K_gs^2 d |U_g - U_s|^2/(alpha rho sqrt(pi Theta))
+      (eq 19 is its Stokes-drag form), with K_gs the phase system's drag
+      coefficient (registered field Kd.<pair>);
+    - frictional stress on alpha_s, shared by alpha_s-fraction: run-time
+      selected (mixtureFrictionalStressModel).
+
+    Particle pressure in the momentum equations. reactingMultiphaseEulerFoam
+    applies the phase pressure as pPrime_s grad(alpha_s) on the faces. pPrime_s
+    here is the derivative of P_s (plus its frictional share) along a change of
+    alpha_s at fixed composition:
+        pPrime_s = rho_s Theta_s [1 + 4 sum_n c_ns alpha_n g0_ns
+                                    + 2 alpha_s,tot sum_n c_ns alpha_n g0'_ns]
+                 + pf'(alpha_s,tot),            c_ns = (d_ns/d_s)^3 (1 + e_ns)
+    For a bed of uniform composition this gives grad(P_s) exactly, and the
+    frictional forces of all phases add up to grad(pf); with one granular
+    phase it is v1912's Lun pressure derivative.
+
+    Coefficients (kineticTheoryCoeffs / multiSolidKineticTheoryCoeffs):
+        continuousPhase     air;     // required
+        equilibrium         off;     // algebraic Theta if on
+        e                   0.9;     // restitution of like particles
+        alphaMax            0.62;    // same for every granular phase
+        alphaMinFriction    0.35;    // same for every granular phase
+        residualAlpha       1e-4;
+        maxNut              1000;    // default
+        dilatationDissipation on;    // default
+        radialModel         MaAhmadi;
+        frictionalStressModel JohnsonJacksonSchaeffer;
+
+    Changes from v1912's reactingTwoPhaseEulerFoam kineticTheoryModel:
+    the continuous phase is named instead of twoPhaseSystem::otherPhase(); the
+    drag coefficient comes from the phase system's Kd.<pair> field instead of
+    twoPhaseSystem::Kd(); radial distribution, pressure, its derivative and
+    friction see every granular phase (above); viscosity, conductivity and
+    granular pressure are the Gidaspow/Lun forms only (the scenes need no
+    others), written in place; the dilatation term of the dissipation is
+    added.
+
+SourceFiles
+    multiSolidKineticTheoryModel.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef multiSolidKineticTheoryModel_H
+#define multiSolidKineticTheoryModel_H
+
+#include "RASModel.H"
+#include "eddyViscosity.H"
+#include "phaseCompressibleTurbulenceModel.H"
+#include "EddyDiffusivity.H"
+#include "phaseModel.H"
+#include "UPtrList.H"
+#include "mixtureRadialModel.H"
+#include "mixtureFrictionalStressModel.H"
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+namespace Foam
+{
+namespace RASModels
+{
+
+/*---------------------------------------------------------------------------*\
+                 Class multiSolidKineticTheoryModel Declaration
+\*---------------------------------------------------------------------------*/
+
+class multiSolidKineticTheoryModel
+:
+    public eddyViscosity
+    <
+        RASModel<EddyDiffusivity<phaseCompressibleTurbulenceModel>>
+    >
+{
+    // Private data
+
+        //- The granular phase of this model
+        const phaseModel& phase_;
+
+        //- Name of the continuous (gas) phase
+        word continuousPhaseName_;
+
+        // Sub-models
+
+            autoPtr<multiSolidKineticTheoryModels::mixtureRadialModel>
+                radialModel_;
+
+            autoPtr<multiSolidKineticTheoryModels::mixtureFrictionalStressModel>
+                frictionalStressModel_;
+
+        // Kinetic theory model coefficients
+
+            //- Use the algebraic equilibrium granular temperature
+            Switch equilibrium_;
+
+            //- Include the dilatation term of the dissipation (study eq 15)
+            Switch dilatationDissipation_;
+
+            //- Coefficient of restitution of like particles
+            dimensionedScalar e_;
+
+            //- Packing limit, shared by all granular phases
+            dimensionedScalar alphaMax_;
+
+            //- Total solids fraction where friction starts
+            dimensionedScalar alphaMinFriction_;
+
+            //- Residual phase fraction
+            dimensionedScalar residualAlpha_;
+
+            //- Upper limit of the kinetic viscosity
+            dimensionedScalar maxNut_;
+
+        // Kinetic theory model fields
+
+            //- Granular temperature [m2/s2]
+            volScalarField Theta_;
+
+            //- Bulk viscosity, alpha-weighted [m2/s]
+            volScalarField lambda_;
+
+            //- Radial distribution at contact of like particles g0_ss
+            volScalarField gs0_;
+
+            //- Conductivity of granular energy [kg/m/s]
+            volScalarField kappa_;
+
+            //- Frictional viscosity [m2/s]
+            volScalarField nuFric_;
+
+            //- Collisional (kinetic) pressure of the phase, eq 7 [Pa]
+            volScalarField Ps_;
+
+            //- Frictional pressure share of the phase [Pa]
+            volScalarField pf_;
+
+
+    // Private Member Functions
+
+        void correctNut()
+        {}
+
+        //- The model of another granular phase, with a clear error if absent
+        const multiSolidKineticTheoryModel& solidModel
+        (
+            const phaseModel& phase
+        ) const;
+
+        //- The shared settings must agree across the granular phases
+        void checkConsistent
+        (
+            const UPtrList<const multiSolidKineticTheoryModel>& solids
+        ) const;
+
+        //- Coefficient of pair n in the pressure: (d_ns/d_s)^3 (1 + e_ns)
+        tmp<volScalarField> pressurePairCoeff
+        (
+            const multiSolidKineticTheoryModel& other
+        ) const;
+
+        //- Pressure coefficient P_s/Theta_s of eq 7 [kg/m3]
+        tmp<volScalarField> granularPressureCoeff
+        (
+            const UPtrList<const multiSolidKineticTheoryModel>& solids
+        ) const;
+
+        //- Gidaspow shear viscosity, alpha-weighted [m2/s]
+        tmp<volScalarField> kineticViscosity
+        (
+            const volScalarField& alpha,
+            const volScalarField& da
+        ) const;
+
+        //- Gidaspow conductivity of granular energy [kg/m/s]
+        tmp<volScalarField> conductivity
+        (
+            const volScalarField& alpha,
+            const volScalarField& da
+        ) const;
+
+        //- Drag coefficient with the continuous phase [kg/m3/s]
+        const volScalarField& continuousDrag() const;
+
+
+public:
+
+    //- Runtime type information
+    TypeName("multiSolidKineticTheory");
+
+
+    // Constructors
+
+        //- Construct from components
+        multiSolidKineticTheoryModel
+        (
+            const volScalarField& alpha,
+            const volScalarField& rho,
+            const volVectorField& U,
+            const surfaceScalarField& alphaRhoPhi,
+            const surfaceScalarField& phi,
+            const phaseModel& transport,
+            const word& propertiesName = turbulenceModel::propertiesName,
+            const word& type = typeName
+        );
+
+        //- No copy construct
+        multiSolidKineticTheoryModel
+        (
+            const multiSolidKineticTheoryModel&
+        ) = delete;
+
+        //- No copy assignment
+        void operator=(const multiSolidKineticTheoryModel&) = delete;
+
+
+    //- Destructor
+    virtual ~multiSolidKineticTheoryModel() = default;
+
+
+    // Member Functions
+
+        // Mixture, shared with the other granular phases and the solid-solid
+        // drag
+
+            //- The granular phase
+            const phaseModel& phase() const
+            {
+                return phase_;
+            }
+
+            //- Granular temperature
+            const volScalarField& Theta() const
+            {
+                return Theta_;
+            }
+
+            //- Restitution of like particles
+            const dimensionedScalar& e() const
+            {
+                return e_;
+            }
+
+            //- Pair restitution e_ns = (e_n + e_s)/2
+            dimensionedScalar ePair
+            (
+                const multiSolidKineticTheoryModel& other
+            ) const;
+
+            //- The models of all granular phases, in phase-system order
+            UPtrList<const multiSolidKineticTheoryModel> solids() const;
+
+            //- Total solids fraction sum_k max(alpha_k, 0)
+            tmp<volScalarField> alphas() const;
+
+            //- sum_k max(alpha_k, 0)/d_k [1/m]
+            tmp<volScalarField> xi() const;
+
+            //- Radial distribution at contact with another granular phase
+            tmp<volScalarField> g0
+            (
+                const multiSolidKineticTheoryModel& other
+            ) const;
+
+            //- Its derivative with alpha_s at fixed composition
+            tmp<volScalarField> g0prime
+            (
+                const multiSolidKineticTheoryModel& other
+            ) const;
+
+
+        // Turbulence-model interface
+
+            //- Re-read model coefficients if they have changed
+            virtual bool read();
+
+            //- Return the effective viscosity
+            virtual tmp<volScalarField> nuEff() const
+            {
+                return this->nut();
+            }
+
+            //- Return the effective viscosity on patch
+            virtual tmp<scalarField> nuEff(const label patchi) const
+            {
+                return this->nut(patchi);
+            }
+
+            //- Not defined for kinetic theory
+            virtual tmp<volScalarField> k() const;
+
+            //- Not defined for kinetic theory
+            virtual tmp<volScalarField> epsilon() const;
+
+            //- Return the Reynolds stress tensor
+            virtual tmp<volSymmTensorField> R() const;
+
+            //- Return the phase-pressure' (derivative of phase-pressure w.r.t.
+            //  phase-fraction at fixed composition)
+            virtual tmp<volScalarField> pPrime() const;
+
+            //- Return the face-phase-pressure'
+            virtual tmp<surfaceScalarField> pPrimef() const;
+
+            //- Return the effective stress tensor
+            virtual tmp<volSymmTensorField> devRhoReff() const;
+
+            //- Return the source term for the momentum equation
+            virtual tmp<fvVectorMatrix> divDevRhoReff(volVectorField& U) const;
+
+            //- Solve the granular temperature and update the viscosities
+            virtual void correct();
+};
+
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+} // End namespace RASModels
+} // End namespace Foam
+
+// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
+
+#endif
+
+// ************************************************************************* //

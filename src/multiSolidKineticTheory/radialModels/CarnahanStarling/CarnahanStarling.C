@@ -1,0 +1,85 @@
+/*---------------------------------------------------------------------------*\
+  =========                 |
+  \\      /  F ield         | OpenFOAM: The Open Source CFD Toolbox
+   \\    /   O peration     |
+    \\  /    A nd           | www.openfoam.com
+     \\/     M anipulation  |
+-------------------------------------------------------------------------------
+    Copyright (C) 2011-2018 OpenFOAM Foundation
+    Modified for drum-ktgf (2026): see "Changes" below.
+-------------------------------------------------------------------------------
+License
+    This file is part of OpenFOAM, adapted for drum-ktgf.
+
+    OpenFOAM is free software: you can redistribute it and/or modify it
+    under the terms of the GNU General Public License as published by
+    the Free Software Foundation, either version 3 of the License, or
+    (at your option) any later version.
+
+    OpenFOAM is distributed in the hope that it will be useful, but WITHOUT
+    ANY WARRANTY; without even the implied warranty of MERCHANTABILITY or
+    FITNESS FOR A PARTICULAR PURPOSE.  See the GNU General Public License
+    for more details.
+
+    You should have received a copy of the GNU General Public License
+    along with OpenFOAM.  If not, see <http://www.gnu.org/licenses/>.
+
+\*---------------------------------------------------------------------------*/
+
+#include "CarnahanStarling.H"
+#include "addToRunTimeSelectionTable.H"
+
+// * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
+
+namespace Foam
+{
+namespace multiSolidKineticTheoryModels
+{
+namespace radialModels
+{
+    defineTypeNameAndDebug(CarnahanStarling, 0);
+    addToRunTimeSelectionTable(mixtureRadialModel, CarnahanStarling, dictionary);
+}
+}
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+Foam::tmp<Foam::volScalarField>
+Foam::multiSolidKineticTheoryModels::radialModels::CarnahanStarling::g0
+(
+    const volScalarField& alphas,
+    const volScalarField& xi,
+    const volScalarField& di,
+    const volScalarField& dj,
+    const dimensionedScalar& alphaMinFriction,
+    const dimensionedScalar& alphaMax
+) const
+{
+    return
+        1.0/(1 - alphas)
+      + 3*alphas/(2*sqr(1 - alphas))
+      + sqr(alphas)/(2*pow3(1 - alphas));
+}
+
+
+Foam::tmp<Foam::volScalarField>
+Foam::multiSolidKineticTheoryModels::radialModels::CarnahanStarling::g0prime
+(
+    const volScalarField& alphas,
+    const volScalarField& xi,
+    const volScalarField& di,
+    const volScalarField& dj,
+    const dimensionedScalar& alphaMinFriction,
+    const dimensionedScalar& alphaMax
+) const
+{
+    return
+        2.5/sqr(1 - alphas)
+      + 4*alphas/pow3(1 - alphas)
+      + 1.5*sqr(alphas)/pow4(1 - alphas);
+}
+
+
+// ************************************************************************* //
