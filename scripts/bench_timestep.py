@@ -40,22 +40,34 @@ VARIANTS: dict[str, dict] = {
 
 
 def bench(scene_name: str, cells: int, sim_time: float, workdir: Path,
-          variants: dict[str, dict] = VARIANTS) -> list[dict]:
-    """Run every variant; return one row per variant."""
+          variants: dict[str, dict] = VARIANTS, profile: bool = False) -> list[dict]:
+    """Run every variant; return one row per variant.
+
+    A variant's overrides may name another ``scene``; it then shares the
+    mesh and gets its own initial fields. ``profile`` switches on OpenFOAM's
+    profiling and adds the solver's time split to each row.
+    """
+    import subprocess
+
     rows = []
     base = None
     for name, overrides in variants.items():
-        scene = load_scene(scene_name, cells=cells, end_time=sim_time,
+        overrides = dict(overrides)
+        this_scene = overrides.pop("scene", scene_name)
+        scene = load_scene(this_scene, cells=cells, end_time=sim_time,
                            write_interval=sim_time / 2, **overrides)
         case = workdir / name.replace(" ", "_").replace("(", "").replace(")", "")
         generate(scene, case)
-        if base is None:
-            import subprocess
-            subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
-            base = case
-        else:
+        if base is not None:
             shutil.copytree(base / "constant" / "polyMesh", case / "constant" / "polyMesh")
-            shutil.copytree(base / "0", case / "0")
+            if this_scene == base_scene:
+                shutil.copytree(base / "0", case / "0")
+        # meshes only if there is no mesh yet, and writes 0 from 0.orig if missing
+        subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
+        if base is None:
+            base, base_scene = case, this_scene
+        if profile:
+            enable_profiling(case)
         rc = run_case(case, progress_every=60, out=io.StringIO())
         status = json.loads((case / "postProcessing" / "run_status.json").read_text())
         c = DrumCase(case)
@@ -74,11 +86,39 @@ def bench(scene_name: str, cells: int, sim_time: float, workdir: Path,
             "wall_s_per_rev": status["wall_seconds_total"] / sim * scene.period if sim else float("nan"),
             "mass_drift": (masses[-1] - masses[0]) / masses[0],
             "max_solids": max_solids,
+            **({"profile": profile_split(case, times[-1])} if profile else {}),
         })
     ref = rows[0]["wall_s_per_rev"]
     for r in rows:
         r["speed_up_vs_fixed"] = ref / r["wall_s_per_rev"]
     return rows
+
+
+def enable_profiling(case: Path) -> None:
+    """Switch on OpenFOAM's profiling (written to <time>/uniform/profiling)."""
+    from foamlib import FoamFile
+
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["profiling"] = {"active": True, "cpuInfo": False, "memInfo": False,
+                           "sysInfo": False}
+
+
+def profile_split(case: Path, time: float, top: int = 6) -> str:
+    """The largest shares of the solver's time, from its profiling output."""
+    import re
+
+    path = case / f"{time:g}" / "uniform" / "profiling"
+    if not path.exists():
+        return "no profiling output"
+    text = path.read_text()
+    entries = re.findall(r'description\s+"([^"]+)";.*?totalTime\s+([0-9.eE+-]+);', text, re.S)
+    totals = {}
+    for desc, total in entries:
+        if not desc.startswith("time.run()"):  # the whole run, under the case's name
+            totals[desc] = totals.get(desc, 0.0) + float(total)
+    main = max(totals.values()) if totals else 0.0
+    parts = sorted(((t, d) for d, t in totals.items() if t < main), reverse=True)[:top]
+    return "; ".join(f"{d} {100 * t / main:.0f}%" for t, d in parts) if main else "empty"
 
 
 def main(argv: list[str] | None = None) -> int:

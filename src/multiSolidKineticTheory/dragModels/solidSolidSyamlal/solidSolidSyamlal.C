@@ -25,6 +25,7 @@ License
 #include "multiSolidKineticTheoryModel.H"
 #include "mathematicalConstants.H"
 #include "addToRunTimeSelectionTable.H"
+#include "profiling.H"
 
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
 
@@ -104,6 +105,8 @@ Foam::dragModels::solidSolidSyamlal::CdRe() const
 Foam::tmp<Foam::volScalarField>
 Foam::dragModels::solidSolidSyamlal::K() const
 {
+    addProfiling(K, "solidSolidSyamlal::K");
+
     using constant::mathematical::pi;
 
     const phaseModel& l = pair_.phase1();

@@ -30,6 +30,7 @@ License
 #include "mathematicalConstants.H"
 #include "phaseSystem.H"
 #include "fvOptions.H"
+#include "profiling.H"
 
 // * * * * * * * * * * * * * * * Local Functions * * * * * * * * * * * * * * //
 
@@ -567,6 +568,8 @@ Foam::RASModels::multiSolidKineticTheoryModel::R() const
 Foam::tmp<Foam::volScalarField>
 Foam::RASModels::multiSolidKineticTheoryModel::pPrime() const
 {
+    addProfiling(pPrime, "multiSolidKineticTheory::pPrime");
+
     const UPtrList<const multiSolidKineticTheoryModel> solids(this->solids());
     const volScalarField& rho = phase_.rho();
     const volScalarField alphasTot(alphas());
@@ -659,6 +662,8 @@ Foam::RASModels::multiSolidKineticTheoryModel::divDevRhoReff
 
 void Foam::RASModels::multiSolidKineticTheoryModel::correct()
 {
+    addProfiling(correct, "multiSolidKineticTheory::correct");
+
     if (!phase_.fluid().phases().found(continuousPhaseName_))
     {
         FatalIOErrorInFunction(coeffDict_)

@@ -1,0 +1,299 @@
+"""The multi-solid kinetic theory library (src/multiSolidKineticTheory).
+
+- closures: a 25-cell box with prescribed fractions, granular temperatures
+  and velocities runs one step of 1e-10 s in reactingMultiphaseEulerFoam and
+  writes its closure fields; they must match an independent numpy
+  implementation (tests/ktgf_reference.py) to 1e-6 relative;
+- packing: a three-phase bed settling in a closed box, and the coarse
+  three-phase drum, stay within sum(alpha_s) <= alphaMax + 0.01, without NaN,
+  and conserve each solid's mass to 1e-6.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from foamlib import FoamFile, FoamFieldFile
+
+import ktgf_reference as ref
+from conftest import requires_openfoam, run
+
+pytestmark = requires_openfoam
+
+N = 5  # cells per side of the closure box
+BOX = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
+convertToMeters 1;
+vertices ( (0 0 0) ({L} 0 0) ({L} {H} 0) (0 {H} 0) (0 0 0.01) ({L} 0 0.01) ({L} {H} 0.01) (0 {H} 0.01) );
+blocks ( hex (0 1 2 3 4 5 6 7) ({nx} {ny} 1) simpleGrading (1 1 1) );
+boundary
+(
+    wall {{ type wall; faces ( (3 7 6 2) (0 4 7 3) (2 6 5 1) (1 5 4 0) ); }}
+    front {{ type empty; faces ( (4 5 6 7) ); }}
+    back {{ type empty; faces ( (0 3 2 1) ); }}
+);
+"""
+
+
+def box_case(tmp: Path, name: str, *, nx: int, ny: int, length: float, height: float,
+             **overrides) -> Path:
+    """A three-phase case of the size scene on a blockMesh box (no drum mesh)."""
+    from cases.generate import generate
+    from cases.scene import load_scene
+
+    scene = load_scene("size", **overrides)
+    case = generate(scene, tmp / name)
+    (case / "system" / "blockMeshDict").write_text(
+        BOX.format(L=length, H=height, nx=nx, ny=ny))
+    run(["blockMesh"], case, "blockMesh")
+    run(["cp", "-r", "0.orig", "0"], case, "cp")
+    return case
+
+
+def _write(case: Path, name: str, values: np.ndarray) -> None:
+    f = FoamFieldFile(case / "0" / name)
+    with f:
+        f.internal_field = values
+
+
+# ------------------------------------------------------------------ closures
+E = 0.9
+FR, ETA, P_EXP, DELTA_MIN = 0.05, 2.0, 5.0, 0.05
+ALPHA_MAX, ALPHA_MIN_FRICTION, RESIDUAL = 0.62, 0.35, 1e-4
+FRICTION_CFR = 0.1
+
+
+@pytest.fixture(scope="module")
+def closure_case(tmp_path_factory):
+    """One 1e-10 s step from prescribed fields; returns (case, solids, time)."""
+    tmp = tmp_path_factory.mktemp("closures")
+    # Different densities, so that a denominator with rho_l twice shows.
+    case = box_case(
+        tmp, "closures", nx=N, ny=N, length=0.05, height=0.05,
+        phases=[{"name": "small", "diameter": 175e-6, "density": 1760.0, "fraction": 0.5},
+                {"name": "large", "diameter": 1000e-6, "density": 3000.0, "fraction": 0.5}],
+        restitution=E, alpha_max=ALPHA_MAX, alpha_min_friction=ALPHA_MIN_FRICTION,
+        friction_fr=FR, friction_eta=ETA, friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
+        solid_friction_coefficient=FRICTION_CFR, write_format="ascii", n_outer_correctors=1,
+        adjust_time_step=False, delta_t=1e-10, end_time=1e-10, write_interval=1e-10)
+    n = N * N
+    rng = np.random.default_rng(7)
+    # Total solids from dilute to past alphaMinFriction; compositions 10-90 %.
+    total = np.linspace(0.02, 0.60, n)
+    share = rng.uniform(0.1, 0.9, n)
+    a_small, a_large = total * share, total * (1 - share)
+    theta_small, theta_large = rng.uniform(1e-4, 1e-2, n), rng.uniform(1e-4, 1e-2, n)
+    u_small, u_large = rng.uniform(-0.2, 0.2, (n, 3)), rng.uniform(-0.2, 0.2, (n, 3))
+    u_small[:, 2] = u_large[:, 2] = 0.0
+    for name, v in (("alpha.small", a_small), ("alpha.large", a_large),
+                    ("alpha.air", 1 - a_small - a_large), ("Theta.small", theta_small),
+                    ("Theta.large", theta_large), ("U.small", u_small), ("U.large", u_large)):
+        _write(case, name, v)
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["writeControl"] = "timeStep"
+        cd["writeInterval"] = 1
+        cd["writePrecision"] = 15
+        cd["functions"]["closures"] = {
+            "type": "writeObjects", "libs": ["utilityFunctionObjects"],
+            "objects": [f"{q}.{p}" for q in ("gs0", "Ps", "pf", "lambda", "kappa")
+                        for p in ("small", "large")] + ["Kd.smallAndLarge"],
+            "writeOption": "anyWrite", "writeControl": "writeTime"}
+    run(["reactingMultiphaseEulerFoam"], case, "reactingMultiphaseEulerFoam")
+    times = sorted((d for d in case.iterdir() if d.is_dir() and d.name not in ("0", "0.orig")
+                    and d.name[0].isdigit()), key=lambda d: float(d.name))
+    assert times, "the solver wrote no time"
+    t = times[-1]
+
+    def field(name):
+        return np.asarray(FoamFieldFile(t / name).internal_field, dtype=float)
+
+    # The exchange coefficient is evaluated before the step's pressure
+    # correction has made the random velocities solenoidal: the prescribed
+    # velocities are its input. Everything else is evaluated at the end.
+    velocity = {"small": u_small, "large": u_large}
+    solids = [ref.Solid(field(f"alpha.{p}"), field(f"Theta.{p}"), velocity[p], d, rho, E)
+              for p, d, rho in (("small", 175e-6, 1760.0), ("large", 1000e-6, 3000.0))]
+    return case, solids, field
+
+
+def _close(actual, expected, what):
+    expected = np.broadcast_to(expected, np.shape(actual))
+    scale = np.maximum(np.abs(expected), 1e-300)
+    worst = np.max(np.abs(actual - expected) / scale)
+    assert worst < 1e-6, f"{what}: worst relative error {worst:.2e}"
+
+
+def _g0(solids):
+    return lambda i, j: ref.radial_ma_ahmadi(solids, i, j, ALPHA_MAX, ALPHA_MIN_FRICTION)
+
+
+def test_inputs_survive_the_step(closure_case):
+    """The tiny step leaves the prescribed state as it was (else the comparison is moot)."""
+    case, solids, field = closure_case
+    assert solids[0].alpha.max() > 0.2 and (solids[0].alpha + solids[1].alpha).max() > 0.55
+
+
+def test_radial_distribution(closure_case):
+    _, solids, field = closure_case
+    g0 = _g0(solids)
+    _close(field("gs0.small"), g0(0, 0), "g0_ss of small")
+    _close(field("gs0.large"), g0(1, 1), "g0_ss of large")
+
+
+def test_granular_pressure_eq7(closure_case):
+    _, solids, field = closure_case
+    g0 = _g0(solids)
+    _close(field("Ps.small"), ref.collisional_pressure(solids, 0, g0), "P_s of small")
+    _close(field("Ps.large"), ref.collisional_pressure(solids, 1, g0), "P_s of large")
+
+
+def test_frictional_pressure_on_total_solids(closure_case):
+    _, solids, field = closure_case
+    kw = dict(fr=FR, eta=ETA, p=P_EXP, alpha_max=ALPHA_MAX, alpha_min_friction=ALPHA_MIN_FRICTION,
+              alpha_delta_min=DELTA_MIN, residual_alpha=RESIDUAL)
+    pf = [ref.frictional_pressure_share(solids, s, **kw) for s in (0, 1)]
+    assert (pf[0] > 0).sum() >= 3, "the box must have cells above alphaMinFriction"
+    _close(field("pf.small"), pf[0], "frictional pressure share of small")
+    _close(field("pf.large"), pf[1], "frictional pressure share of large")
+
+
+def test_viscosities_and_conductivity(closure_case):
+    _, solids, field = closure_case
+    g0 = _g0(solids)
+    for s, name in enumerate(("small", "large")):
+        g = g0(s, s)
+        kinetic = field(f"nut.{name}") - field(f"nuFric.{name}")
+        _close(kinetic, np.minimum(ref.shear_viscosity(solids[s], g), 1000.0), f"nu_s of {name}")
+        _close(field(f"lambda.{name}"), ref.bulk_viscosity(solids[s], g), f"lambda of {name}")
+        _close(field(f"kappa.{name}"), ref.conductivity(solids[s], g), f"kappa of {name}")
+
+
+def test_solid_solid_exchange(closure_case):
+    _, solids, field = closure_case
+    g_ls = _g0(solids)(0, 1)
+    expected = ref.syamlal_exchange(solids[0], solids[1], g_ls, FRICTION_CFR)
+    _close(field("Kd.smallAndLarge"), expected, "K_ls")
+    # The pair is symmetric ...
+    _close(ref.syamlal_exchange(solids[1], solids[0], g_ls, FRICTION_CFR), expected, "K_sl")
+    # ... and the rho_l-twice denominator of a public implementation would fail here.
+    l, s = solids
+    wrong = expected * (l.density * l.diameter**3 + s.density * s.diameter**3) / (
+        l.density * (l.diameter**3 + s.diameter**3))
+    assert np.max(np.abs(wrong / expected - 1)) > 1e-3
+
+
+# ------------------------------------------------------------------- packing
+TOL_PACKING = 0.01
+TOL_MASS = 1e-6
+
+
+def _times(case: Path) -> list[Path]:
+    dirs = [d for d in case.iterdir() if d.is_dir() and d.name[0].isdigit() and d.name != "0.orig"]
+    return sorted(dirs, key=lambda d: float(d.name))
+
+
+def _solids(time: Path, names=("small", "large")) -> dict[str, np.ndarray]:
+    return {n: np.asarray(FoamFieldFile(time / f"alpha.{n}").internal_field, dtype=float)
+            for n in names}
+
+
+def test_three_phase_bed_settles_without_overpacking(tmp_path):
+    """A well-mixed bed of 175 and 1000 um settling in a closed box for 1 s."""
+    nx, ny, w, h = 8, 16, 0.04, 0.08
+    case = box_case(tmp_path, "settle", nx=nx, ny=ny, length=w, height=h,
+                    end_time=1.0, write_interval=0.1, max_delta_t=2e-3)
+    y = (np.arange(nx * ny) // nx + 0.5) * h / ny
+    total = np.where(y < 0.5 * h, 0.5, 0.0)
+    _write(case, "alpha.small", 0.5 * total)
+    _write(case, "alpha.large", 0.5 * total)
+    _write(case, "alpha.air", 1 - total)
+    for phase in ("air", "small", "large"):  # a still box, not a drum wall
+        with FoamFieldFile(case / "0" / f"U.{phase}") as f:
+            f.boundary_field["wall"] = {"type": "noSlip"}
+    run(["reactingMultiphaseEulerFoam"], case, "reactingMultiphaseEulerFoam")
+
+    times = _times(case)
+    assert float(times[-1].name) == pytest.approx(1.0)
+    volume = None
+    initial = _solids(times[0])
+    for t in times:
+        a = _solids(t)
+        total_t = a["small"] + a["large"]
+        assert np.all(np.isfinite(total_t)), f"NaN at t = {t.name}"
+        assert total_t.max() <= ALPHA_MAX + TOL_PACKING, (
+            f"over-packed at t = {t.name}: max sum alpha_s = {total_t.max():.4f}")
+        for n in a:  # uniform cells: the mass is proportional to the sum
+            drift = abs(a[n].sum() / initial[n].sum() - 1)
+            assert drift < TOL_MASS, f"mass of {n} drifted by {drift:.1e} at t = {t.name}"
+    # The bed did compact under its weight (from 0.5): each phase alone stays
+    # at about 0.27, below alphaMinFriction, so only friction on the total
+    # solids fraction holds it (per-phase friction let a bed reach 0.68).
+    assert total_t.max() > 0.52
+
+
+@pytest.mark.slow
+def test_three_phase_drum_half_revolution(tmp_path):
+    """The size scene on the coarse drum for half a revolution (15 s)."""
+    from cases.generate import generate
+    from cases.scene import load_scene
+
+    scene = load_scene("size", cells=1400, end_time=15.0, write_interval=1.0)
+    case = generate(scene, tmp_path / "size")
+    run(["./Allrun"], case, "Allrun")
+    import csv
+
+    rows = list(csv.DictReader(open(case / "postProcessing" / "bed.csv")))
+    assert float(rows[-1]["time"]) == pytest.approx(15.0)
+    for row in rows:
+        assert float(row["max_solids"]) <= ALPHA_MAX + TOL_PACKING, row
+        for n in ("small", "large"):
+            assert abs(float(row[f"mass_drift_{n}"])) < TOL_MASS, row
+    # Theta bounded and finite at the end
+    for n in ("small", "large"):
+        theta = np.asarray(FoamFieldFile(case / "15" / f"Theta.{n}").internal_field, dtype=float)
+        assert np.all(np.isfinite(theta)) and theta.max() < 1.0
+
+
+# --------------------------------------------------------------- consistency
+def _bed(case: Path, t0: float) -> dict[str, float]:
+    import csv
+
+    rows = [r for r in csv.DictReader(open(case / "postProcessing" / "bed.csv"))
+            if float(r["time"]) >= t0]
+    return {k: float(np.mean([float(r[k]) for r in rows]))
+            for k in ("angle_deg", "max_solids", "solids_bed_mean")}
+
+
+@pytest.mark.slow
+def test_one_solid_reproduces_the_two_phase_solver(tmp_path):
+    """Monodisperse drum, coarse mesh, 6 s: the library in the N-phase solver
+    against v1912's kinetic theory in twoPhaseEulerFoam.
+
+    The closures are the same (SinclairJackson g0, Lun pressure, Gidaspow
+    viscosity and conductivity, JohnsonJacksonSchaeffer friction, the
+    dilatation term of the dissipation off as in v1912), the algorithms are
+    not: twoPhaseEulerFoam solves the solids fraction with an implicit
+    particle pressure and partial elimination of the drag, the N-phase
+    solver transports every phase with MULES and applies the particle
+    pressure explicitly. Both beds avalanche intermittently, the dynamic
+    angle moving by 2-3 degrees between written times (docs/results: std 1.8
+    deg over a revolution). Tolerances, on means over 3-6 s: angle within
+    5 deg (about twice the avalanche amplitude), largest packed fraction
+    within 0.01, mean solids speed in the bed within 25 %.
+    """
+    from cases.generate import generate
+    from cases.scene import load_scene
+
+    results = {}
+    for solver, extra in (("twoPhaseEulerFoam", {}),
+                          ("reactingMultiphaseEulerFoam", {"dilatation_dissipation": False})):
+        scene = load_scene("monodisperse", cells=1400, end_time=6.0, write_interval=1.0,
+                           solver=solver, **extra)
+        case = generate(scene, tmp_path / solver)
+        run(["./Allrun"], case, "Allrun")
+        results[solver] = _bed(case, 3.0)
+    two, multi = results["twoPhaseEulerFoam"], results["reactingMultiphaseEulerFoam"]
+    assert abs(multi["angle_deg"] - two["angle_deg"]) < 5.0, results
+    assert abs(multi["max_solids"] - two["max_solids"]) < 0.01, results
+    assert abs(multi["solids_bed_mean"] / two["solids_bed_mean"] - 1) < 0.25, results
