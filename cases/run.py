@@ -149,6 +149,20 @@ def _diagnose(line: str, last_time: float) -> str | None:
     return None
 
 
+def _read_reason(stream, log, max_lines: int = 40) -> str:
+    """The first lines of a fatal error's text, copied to the log as read."""
+    reason: list[str] = []
+    for _ in range(max_lines):
+        line = stream.readline()
+        if not line:
+            break
+        log.write(line)
+        text = line.strip()
+        if text and not text.startswith(("From ", "in file", "file:", "FOAM exiting")):
+            reason.append(text)
+    return " ".join(reason[:3])
+
+
 def check_solver(solver: str) -> str:
     """The path of the rebuilt solver; refuse Debian's own binary.
 
@@ -279,6 +293,10 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                     dt = float(m.group(1))
                 problem = _diagnose(line, status.sim_time)
                 if problem:
+                    if "FOAM FATAL" in line:
+                        # The solver prints its reason after this line and
+                        # exits by itself: keep the reason, for the message.
+                        problem += " " + _read_reason(proc.stdout, log)
                     status.status, status.message = "diverged", problem
                     os.killpg(proc.pid, signal.SIGTERM)
                     break

@@ -37,6 +37,7 @@ import csv
 import dataclasses
 import itertools
 import json
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -74,8 +75,14 @@ def _format(value: Any) -> str:
 
 
 def case_name(values: dict[str, Any]) -> str:
-    """Stable name of a sweep point: its axis values, in axis order."""
-    return "_".join(f"{k}{_format(v)}" for k, v in values.items()).replace("/", "-")
+    """Stable name of a sweep point: its axis values, in axis order.
+
+    Characters other than letters, digits, ``.``, ``-`` and ``_`` become
+    ``_`` (``"limitedLinear 1"`` -> ``limitedLinear_1``), so that the name is
+    a plain directory name.
+    """
+    name = "_".join(f"{k}{_format(v)}" for k, v in values.items()).replace("/", "-")
+    return re.sub(r"[^A-Za-z0-9._-]", "_", name)
 
 
 def _apply(base: dict[str, Any], key: str, value: Any, phase_names: list[str]) -> None:

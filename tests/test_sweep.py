@@ -56,7 +56,7 @@ output = "out"
 max_parallel = 2
 [axes]
 fill = [0.10, 0.15, 0.20]
-viscosity_model = ["Gidaspow", "Gidaspow", "NoSuchModel"]
+theta_scheme = ["limitedLinear 1", "limitedLinear 1", "NoSuchScheme 1"]
 [set]
 cells = 1400
 end_time = 0.02
@@ -66,9 +66,9 @@ write_interval = 0.01
     table = run_sweep(sweep)
     rows = {r["case"]: r for r in csv.DictReader(open(table))}
     assert len(rows) == 3
-    broken = "fill0.2_viscosity_modelNoSuchModel"
+    broken = "fill0.2_theta_schemeNoSuchScheme_1"
     assert rows[broken]["status"] in ("failed", "diverged")
-    assert "NoSuchModel" in rows[broken]["log_tail"] + rows[broken]["message"]
+    assert "NoSuchScheme" in rows[broken]["log_tail"] + rows[broken]["message"]
     for name in rows:
         if name != broken:
             assert rows[name]["status"] == "finished", rows[name]
