@@ -61,17 +61,13 @@ def scene_values(scene: Scene) -> dict[str, str]:
         mesh_nc=str(nc),
         mesh_nr=str(nr),
         mesh_cells=str(cell_count(nc, nr)),
-        bed_box_min=f"{_foam(-2 * r)} {_foam(-2 * r)} -1",
-        bed_box_max=f"{_foam(2 * r)} {_foam(bed_top)} 1",
         h_ref=_foam(bed_top),
         alpha_air_bed=_foam(1.0 - scene.alpha_initial),
         solid_alpha_fields=" ".join(f"alpha.{p.name}" for p in solids),
         solid_theta_fields=" ".join(f"Theta.{p.name}" for p in solids),
         default_solid_values="\n".join(
             f"    volScalarFieldValue alpha.{p.name} 0" for p in solids),
-        bed_solid_values="\n".join(
-            f"            volScalarFieldValue alpha.{p.name} "
-            f"{_foam(scene.alpha_initial * p.fraction)}" for p in solids),
+        bed_regions=bed_regions(scene),
     )
     if scene.solver == "reactingMultiphaseEulerFoam":
         values["libs_entry"] = ('// the multi-solid kinetic theory of src/ (on LD_LIBRARY_PATH)\n'
@@ -83,6 +79,33 @@ def scene_values(scene: Scene) -> dict[str, str]:
         # Two-phase templates name their one solid in case-wide files.
         values.update(phase_values(scene, 0))
     return values
+
+
+def bed_regions(scene: Scene) -> str:
+    """The ``regions`` of ``setFieldsDict``: the initial bed, mixed or layered."""
+    src = TEMPLATES / "common" / "_blocks" / "bedRegion"
+    text = src.read_text()
+    r = scene.drum_radius
+    if scene.initial_state == "mixed":
+        layers = [(0.0, scene.bed_depth, {p.name: scene.alpha_initial * p.fraction
+                                          for p in scene.phases})]
+    else:
+        tops = scene.layer_depths()
+        bottoms = [0.0] + tops[:-1]
+        layers = [(lo, hi, {q.name: scene.alpha_initial if q is p else 0.0 for q in scene.phases})
+                  for lo, hi, p in zip(bottoms, tops, scene.phases)]
+    blocks = []
+    for lo, hi, alphas in layers:
+        # depth 0 is the drum's bottom; the lowest box reaches below it
+        y_lo = -2 * r if lo == 0.0 else -r + lo
+        blocks.append(render(text, {
+            "box_min": f"{_foam(-2 * r)} {_foam(y_lo)} -1",
+            "box_max": f"{_foam(2 * r)} {_foam(-r + hi)} 1",
+            "alpha_air_bed": _foam(1.0 - scene.alpha_initial),
+            "region_values": "\n".join(f"            volScalarFieldValue alpha.{n} {_foam(a)}"
+                                        for n, a in alphas.items()),
+        }, src))
+    return "".join(blocks).rstrip("\n")
 
 
 def multiphase_values(scene: Scene) -> dict[str, str]:

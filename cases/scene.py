@@ -40,6 +40,10 @@ SOLVER_MODELS = {
     },
 }
 FILL_DEFINITIONS = ("height", "volume")
+#: "mixed": every phase at its share of alpha_initial everywhere in the bed;
+#: "layered": the phases stacked from the bottom in table order, each at
+#: alpha_initial over its share of the bed's area.
+INITIAL_STATES = ("mixed", "layered")
 AIR_EQUATIONS_OF_STATE = ("adiabaticPerfectFluid", "perfectGas")
 #: Cells across the bed depth below which the bed is not resolved.
 MIN_CELLS_ACROSS_BED = 4
@@ -89,6 +93,7 @@ class Scene:
     gravity: float = 9.81
     # initial state
     alpha_initial: float = 0.55
+    initial_state: str = "mixed"
     theta_initial: float = 1e-6
     # granular model
     alpha_max: float = 0.62
@@ -173,6 +178,24 @@ class Scene:
         c = math.acos(1.0 - self.bed_depth / r)  # half-angle of the chord
         return (c - math.sin(c) * math.cos(c)) / math.pi
 
+    def layer_depths(self) -> list[float]:
+        """Upper depth of each phase's layer above the drum's bottom [m].
+
+        The phases are stacked in table order; layer k holds ``fraction`` of
+        the bed's segment area (``initial_state = "layered"``).
+        """
+        r, total = self.drum_radius, _segment_area(self.drum_radius, self.bed_depth)
+        depths, cumulative = [], 0.0
+        for phase in self.phases:
+            cumulative += phase.fraction
+            lo, hi = 0.0, self.bed_depth
+            for _ in range(80):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if _segment_area(r, mid) < cumulative * total else (lo, mid)
+            depths.append(0.5 * (lo + hi))
+        depths[-1] = self.bed_depth
+        return depths
+
     @property
     def mesh_counts(self) -> tuple[int, int]:
         """O-grid counts (Nc, Nr) for the target cell count; see ``mesh.drum_mesh``."""
@@ -180,6 +203,12 @@ class Scene:
 
         return grid_counts(self.cells)
 
+
+
+def _segment_area(radius: float, depth: float) -> float:
+    """Area of the circular segment of a given depth below a chord [m2]."""
+    d = min(max(depth, 0.0), 2 * radius)
+    return radius**2 * math.acos(1 - d / radius) - (radius - d) * math.sqrt(2 * radius * d - d * d)
 
 
 def _segment_angle(area_fraction: float) -> float:
@@ -334,6 +363,9 @@ def validate(scene: Scene) -> None:
     if not 0.0 < scene.friction_angle < 90.0:
         raise SceneError(f"parameter 'friction_angle' is in degrees, in (0, 90), got"
                          f" {scene.friction_angle}")
+    if scene.initial_state not in INITIAL_STATES:
+        raise SceneError(f"parameter 'initial_state' must be one of {INITIAL_STATES}, got"
+                         f" {scene.initial_state!r}")
     if scene.air_equation_of_state not in AIR_EQUATIONS_OF_STATE:
         raise SceneError(f"parameter 'air_equation_of_state' must be one of"
                          f" {AIR_EQUATIONS_OF_STATE}, got {scene.air_equation_of_state!r}")

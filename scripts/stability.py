@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Stability suite: hard variants of the monodisperse drum, and their health checks.
+"""Stability suite: hard variants of the drum scenes, and their health checks.
 
-Each hard case is the monodisperse scene with a few parameters changed
-(``HARD_CASES``). It runs for ``--sim-time`` seconds (or ``--revolutions``)
+Each hard case is a scene (monodisperse, or the bidisperse size scene) with a
+few parameters changed (``HARD_CASES``). It runs for ``--sim-time`` seconds (or ``--revolutions``)
 on the coarse mesh, and every written time is checked for:
 
 - no NaN in the solids fractions, velocities and granular temperature;
@@ -39,9 +39,10 @@ from cases.run import run_case
 from cases.scene import load_scene
 from postprocess.io import DrumCase
 
-#: name -> overrides of the monodisperse scene (one solid phase: the
-#: bidisperse hard cases, size ratio 10 and density ratio 4, need the
-#: multi-solid library)
+#: name -> scene overrides; "scene" names the base scene (default
+#: monodisperse, air + one solid in twoPhaseEulerFoam; "size" is air + 175 and
+#: 1000 um in reactingMultiphaseEulerFoam with the multi-solid library)
+_SIZE = "size"
 HARD_CASES: dict[str, dict] = {
     "fill 30 %": {"fill": 0.30},
     "10 rpm": {"rpm": 10.0},
@@ -51,6 +52,19 @@ HARD_CASES: dict[str, dict] = {
     "restitution 0.99": {"restitution": 0.99},
     "175 um only": {"phases": [{"name": "particles", "diameter": 175e-6, "density": 1760.0}]},
     "700 cells": {"cells": 700},
+    "bidisperse: fill 30 %": {"scene": _SIZE, "fill": 0.30},
+    "bidisperse: 10 rpm": {"scene": _SIZE, "rpm": 10.0},
+    "bidisperse: 30 rpm": {"scene": _SIZE, "rpm": 30.0},
+    "bidisperse: size ratio 10": {"scene": _SIZE, "phases": [
+        {"name": "small", "diameter": 100e-6, "density": 1760.0, "fraction": 0.5},
+        {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]},
+    "bidisperse: density ratio 4": {"scene": _SIZE, "phases": [
+        {"name": "light", "diameter": 1000e-6, "density": 750.0, "fraction": 0.5},
+        {"name": "heavy", "diameter": 1000e-6, "density": 3000.0, "fraction": 0.5}]},
+    "bidisperse: packed at alphaMax": {"scene": _SIZE, "alpha_initial": 0.6199},
+    "bidisperse: restitution 0.7": {"scene": _SIZE, "restitution": 0.7},
+    "bidisperse: restitution 0.99": {"scene": _SIZE, "restitution": 0.99},
+    "bidisperse: 700 cells": {"scene": _SIZE, "cells": 700},
 }
 
 THETA_CAP = 100.0
@@ -98,7 +112,8 @@ def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
     case's cell count (the initial fields are still set per case).
     """
     overrides = {"cells": cells, **HARD_CASES[name]}
-    scene = load_scene("monodisperse", end_time=sim_time,
+    base = overrides.pop("scene", "monodisperse")
+    scene = load_scene(base, end_time=sim_time,
                        write_interval=write_interval or sim_time / 3, **overrides)
     case = workdir / "".join(ch if ch.isalnum() else "_" for ch in name)
     generate(scene, case)

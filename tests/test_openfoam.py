@@ -36,6 +36,36 @@ def test_solvers_and_their_libraries_are_the_safe_flag_rebuild(solver, libs):
         assert os.environ["FOAM_LIBBIN"] in line, line
 
 
+def test_multi_solid_library_is_built_against_the_rebuild():
+    import os
+    import subprocess
+    from pathlib import Path
+
+    lib = Path(os.environ["FOAM_USER_LIBBIN"]) / "libmultiSolidKineticTheory.so"
+    assert lib.exists(), f"{lib} missing: scripts/setup builds it (src/Allwmake)"
+    ldd = subprocess.run(["ldd", str(lib)], capture_output=True, text=True, check=True).stdout
+    for dep in ("libreactingPhaseSystem", "libmultiphaseReactingTurbulenceModels"):
+        line = next(l for l in ldd.splitlines() if dep + ".so" in l)
+        assert os.environ["FOAM_LIBBIN"] in line, line
+
+
+def test_empty_three_phase_drum_at_rest_stays_at_rest(coarse_case, tmp_path):
+    """The same check for reactingMultiphaseEulerFoam with the multi-solid library."""
+    scene = load_scene("size", cells=1400, adjust_time_step=False, delta_t=1e-3, end_time=0.01,
+                       write_interval=0.01)
+    case = generate(scene, tmp_path / "empty3")
+    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+    shutil.copytree(case / "0.orig", case / "0")
+    for name in ("U.air", "U.small", "U.large"):
+        with FoamFile(case / "0" / name) as f:
+            f["boundaryField"]["wall"]["omega"] = 0.0
+    run(["reactingMultiphaseEulerFoam"], case, "reactingMultiphaseEulerFoam")
+    c = DrumCase(case)
+    u = c.field("U.air", c.times()[-1])
+    assert np.isfinite(u).all()
+    assert np.abs(u).max() < 1e-3, f"U.air: max |U| = {np.abs(u).max()}"
+
+
 def test_empty_closed_drum_at_rest_stays_at_rest(coarse_case, tmp_path):
     """A miscompiled solver shows here: spurious m/s velocities in a still drum."""
     case = tmp_path / "empty"

@@ -117,3 +117,20 @@ def test_allclean_returns_a_case_to_its_generated_state(tmp_path):
     left = sorted(p.name for p in case.iterdir())
     assert left == ["0.orig", "Allclean", "Allrun", "constant", "drum.geo", "scene.json", "system"]
     assert (case / "constant" / "phaseProperties").exists()
+
+
+def test_layered_bed_splits_the_segment_area_by_fraction():
+    from cases.scene import _segment_area
+
+    scene = load_scene("size", initial_state="layered", phases=[
+        {"name": "small", "diameter": 175e-6, "density": 1760.0, "fraction": 0.3},
+        {"name": "large", "diameter": 1e-3, "density": 1760.0, "fraction": 0.7}])
+    depths = scene.layer_depths()
+    total = _segment_area(scene.drum_radius, scene.bed_depth)
+    assert depths[-1] == scene.bed_depth
+    assert _segment_area(scene.drum_radius, depths[0]) / total == pytest.approx(0.3, rel=1e-9)
+
+
+def test_unknown_initial_state_is_named():
+    with pytest.raises(SceneError, match="initial_state"):
+        load_scene("size", initial_state="stirred")
