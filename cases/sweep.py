@@ -81,7 +81,9 @@ def case_name(values: dict[str, Any]) -> str:
     ``_`` (``"limitedLinear 1"`` -> ``limitedLinear_1``), so that the name is
     a plain directory name.
     """
-    name = "_".join(f"{k}{_format(v)}" for k, v in values.items()).replace("/", "-")
+    # a key ending in a digit (d_caco3) gets a "-" before its value
+    name = "_".join(f"{k}{'-' if k[-1].isdigit() else ''}{_format(v)}"
+                    for k, v in values.items()).replace("/", "-")
     return re.sub(r"[^A-Za-z0-9._-]", "_", name)
 
 

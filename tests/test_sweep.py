@@ -87,3 +87,16 @@ def test_the_example_specs_are_valid():
     assert specs
     for path in specs:
         assert load_sweep(path).cases
+
+
+def test_the_segregation_sweep_expands_to_named_three_phase_cases():
+    from cases.generate import ROOT
+
+    sweep = load_sweep(ROOT / "cases" / "sweeps" / "segregation.toml")
+    assert len(sweep.cases) == 18
+    names = [c.name for c in sweep.cases]
+    assert len(set(names)) == 18 and "fill0.1_d_caco3-0.0001_rho_al2o3-1760" in names
+    case = next(c for c in sweep.cases if c.name == "fill0.2_d_caco3-0.0003_rho_al2o3-1760")
+    phases = {p.name: p for p in case.scene.phases}
+    assert phases["caco3"].diameter == 300e-6 and phases["al2o3"].density == 1760.0
+    assert case.scene.solver == "reactingMultiphaseEulerFoam" and case.scene.fill == 0.2
