@@ -12,7 +12,7 @@ is only replaced with ``force=True``; a case that already holds results
 Command line (``drum-case``)::
 
     drum-case generate SCENE [-o DIR] [--set key=value ...] [--force]
-    drum-case run CASE [--no-resume]
+    drum-case run CASE [--no-resume] [--end-time T] [--until-steady]
     drum-case list
     drum-case sweep SPEC.toml [--dry-run] [--slurm] [--retry-failed]
 """
@@ -68,6 +68,8 @@ def scene_values(scene: Scene) -> dict[str, str]:
         default_solid_values="\n".join(
             f"    volScalarFieldValue alpha.{p.name} 0" for p in solids),
         bed_regions=bed_regions(scene),
+        indices_step=("# mixing and segregation indices of every written time\ndrum-post indices ."
+                      if len(solids) == 2 else "# (one solid: no mixing indices)"),
     )
     if scene.solver == "reactingMultiphaseEulerFoam":
         values["libs_entry"] = ('// the multi-solid kinetic theory of src/ (on LD_LIBRARY_PATH)\n'
@@ -282,7 +284,9 @@ def main(argv: list[str] | None = None) -> int:
     r = sub.add_parser("run", help="run or resume a generated case, with progress")
     r.add_argument("case", type=Path)
     r.add_argument("--no-resume", action="store_true", help="start again from time 0")
-    r.add_argument("--end-time", type=float, help="override endTime [s]")
+    r.add_argument("--end-time", type=float, help="override endTime [s] (the cap with --until-steady)")
+    r.add_argument("--until-steady", action="store_true",
+                   help="two solids: stop once the Lacey index is steady (scene stop_when_steady)")
     sub.add_parser("list", help="list the scenes of the table")
     sw = sub.add_parser("sweep", help="generate and run a parameter sweep from a TOML spec")
     sw.add_argument("spec", type=Path)
@@ -302,6 +306,12 @@ def main(argv: list[str] | None = None) -> int:
         elif args.command == "run":
             from cases.run import run_case
 
+            scene = read_scene(args.case)
+            if args.until_steady or (scene.stop_when_steady and not args.no_resume
+                                     and args.end_time is None):
+                from cases.steady import run_to_steady
+
+                return run_to_steady(args.case, cap=args.end_time)
             return run_case(args.case, resume=not args.no_resume, end_time=args.end_time)
         elif args.command == "sweep":
             from cases.sweep import load_sweep, run_sweep

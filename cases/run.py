@@ -23,6 +23,7 @@ import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Callable
 
 from foamlib import FoamFile
 
@@ -205,7 +206,8 @@ def _commands(case: Path, solver: str, n_procs: int) -> tuple[list[list[str]], l
 
 
 def run_case(case: Path, resume: bool = True, end_time: float | None = None,
-             progress_every: float = 10.0, out=sys.stdout) -> int:
+             progress_every: float = 10.0, out=sys.stdout,
+             note: Callable[[], str] | None = None) -> int:
     """Run (or resume) the solver of a generated case; return 0 on success.
 
     Parameters
@@ -218,6 +220,8 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
         Override ``endTime`` in ``system/controlDict``.
     progress_every : float
         Seconds between progress lines.
+    note : callable, optional
+        Text appended to each progress line (e.g. the latest mixing index).
     """
     from cases.generate import read_scene
 
@@ -303,7 +307,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                 now = time.monotonic()
                 if status.steps and now - last_print >= progress_every:
                     last_print = now
-                    _progress(status, now - t0, dt, out)
+                    _progress(status, now - t0, dt, out, note)
         except KeyboardInterrupt:
             # SIGUSR1 = the case's stopAtWriteNowSignal: write, then stop.
             os.killpg(proc.pid, signal.SIGUSR1)
@@ -335,7 +339,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                            stderr=subprocess.STDOUT, check=False)
     status_path.write_text(json.dumps({**asdict(status), "revolutions": status.revolutions},
                                       indent=2) + "\n")
-    _progress(status, status.wall_seconds, dt, out)
+    _progress(status, status.wall_seconds, dt, out, note)
     if status.status != "finished":
         print(f"{case.name}: {status.status.upper()}: {status.message}\n"
               f"  the written times are kept (latest: {written_times(case)[-1:]});"
@@ -344,12 +348,13 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
     return 0
 
 
-def _progress(status: RunStatus, wall: float, dt: float, out) -> None:
+def _progress(status: RunStatus, wall: float, dt: float, out,
+              note: Callable[[], str] | None = None) -> None:
     done = status.sim_time - status.start_time
     left = status.end_time - status.sim_time
     rate = wall / done if done > 0 else math.nan   # wall s per simulated s
     eta = rate * left if done > 0 else math.nan
     print(f"  t = {status.sim_time:9.4f} s  rev {status.revolutions:6.3f}"
           f"  dt = {dt:.2e} s  steps {status.steps:7d}  wall {_format_seconds(wall)}"
-          f"  {rate * status.period:8.0f} s/rev  ETA {_format_seconds(eta)}",
-          file=out, flush=True)
+          f"  {rate * status.period:8.0f} s/rev  ETA {_format_seconds(eta)}"
+          + (f"  {note()}" if note else ""), file=out, flush=True)

@@ -119,6 +119,8 @@ class Scene:
     air_equation_of_state: str = "adiabaticPerfectFluid"
     # numerics
     end_time: float = 90.0
+    # two solids: stop once the Lacey index is steady (end_time is the cap)
+    stop_when_steady: bool = False
     delta_t: float = 1e-3
     adjust_time_step: bool = True
     max_co: float = 1.0
@@ -363,6 +365,9 @@ def validate(scene: Scene) -> None:
     if not 0.0 < scene.friction_angle < 90.0:
         raise SceneError(f"parameter 'friction_angle' is in degrees, in (0, 90), got"
                          f" {scene.friction_angle}")
+    if scene.stop_when_steady and len(scene.phases) != 2:
+        raise SceneError("parameter 'stop_when_steady' needs two granular phases (the Lacey"
+                         f" index), the scene has {len(scene.phases)}")
     if scene.initial_state not in INITIAL_STATES:
         raise SceneError(f"parameter 'initial_state' must be one of {INITIAL_STATES}, got"
                          f" {scene.initial_state!r}")

@@ -10,7 +10,10 @@ with the figures the README quotes:
 - solids mass drift: largest |relative change| over the run;
 - spurious air velocity: mean over the window of the largest |U.air| and of
   the largest |U.air| in the freeboard, against the drum wall speed;
-- cost: wall seconds per simulated revolution (postProcessing/run_status.json).
+- cost: wall seconds per simulated revolution (postProcessing/run_status.json);
+- for two or more solids, when ``drum-post indices`` has run: the index time
+  series (indices.csv, indices.png), the final Lacey and Poole indices, the
+  steady-state time and the segregation time-scale tau.
 
 Usage::
 
@@ -73,15 +76,23 @@ def summarize(case: Path, out: Path) -> dict:
         "wall_seconds": wall,
         "wall_seconds_per_revolution": wall / sim * period if sim and sim > 0 else math.nan,
         "run_status": status.get("status", "unknown"),
-        "settings": {k: scene[k] for k in ("delta_t", "adjust_time_step", "max_co", "max_delta_t",
-                                           "face_momentum", "friction_angle", "alpha_min_friction",
-                                           "frictional_stress_model", "air_equation_of_state",
-                                           "n_procs")},
+        "settings": {k: scene[k] for k in ("solver", "delta_t", "adjust_time_step", "max_co",
+                                           "max_delta_t", "face_momentum", "friction_angle",
+                                           "alpha_min_friction", "frictional_stress_model",
+                                           "radial_model", "restitution", "fill",
+                                           "initial_state", "air_equation_of_state", "n_procs")},
+        "phases": scene["phases"],
     }
+    indices = pp / "indices_summary.json"
+    if indices.exists():
+        summary["indices"] = json.loads(indices.read_text())
     out.mkdir(parents=True, exist_ok=True)
     shutil.copy(table, out / "bed.csv")
     if (pp / "bed.png").exists():
         shutil.copy(pp / "bed.png", out / "bed.png")
+    for name in ("indices.csv", "indices.png"):
+        if (pp / name).exists():
+            shutil.copy(pp / name, out / name)
     maps = sorted((pp / "maps").glob("alpha_*.png"))
     if maps:
         shutil.copy(maps[-1], out / "map_last.png")

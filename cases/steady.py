@@ -1,0 +1,86 @@
+"""Run a case with two granular phases until its mixing is steady, or to a cap.
+
+The run goes one revolution (``check_revolutions``) at a time through
+:func:`cases.run.run_case`, so it resumes from the last written time like
+any run. After each stretch the mixing indices of every written time are
+computed (``drum-post indices``: :func:`postprocess.mixing.mixing_report`),
+and the run stops as soon as the Lacey index has stayed within ``tol`` for a
+revolution (:func:`postprocess.timeseries.steady_state_time`), or when the
+scene's ``end_time`` (the cap) is reached. Progress lines carry the latest
+Lacey index; the outcome is added to ``postProcessing/run_status.json``
+(``steady_state_time_s``, ``stopped_because``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+from cases.generate import read_scene
+from cases.run import run_case, written_times
+
+#: Tolerance on the Lacey index for "steady" (as drum-post indices --tol)
+LACEY_TOL = 0.01
+
+
+def _record(case: Path, **values) -> None:
+    path = case / "postProcessing" / "run_status.json"
+    status = json.loads(path.read_text()) if path.exists() else {}
+    status.update(values)
+    path.write_text(json.dumps(status, indent=2) + "\n")
+
+
+def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY_TOL,
+                  progress_every: float = 10.0, out=sys.stdout, cap: float | None = None) -> int:
+    """Run ``case`` until its Lacey index is steady or the cap; 0 on success.
+
+    ``cap`` [s] defaults to the scene's ``end_time``.
+    """
+    from postprocess.io import CaseError
+    from postprocess.mixing import mixing_report
+
+    case = Path(case).resolve()
+    scene = read_scene(case)
+    if len(scene.phases) != 2:
+        raise ValueError(f"{case}: a steady-mixing run needs two granular phases,"
+                         f" the scene has {len(scene.phases)}")
+    cap, period = (scene.end_time if cap is None else cap), scene.period
+    lacey = math.nan
+
+    def note() -> str:
+        return f"Lacey {lacey:.3f}" if math.isfinite(lacey) else "Lacey  -  "
+
+    while True:
+        times = written_times(case)
+        latest = times[-1] if times else 0.0
+        if latest > 0:
+            try:
+                summary = mixing_report(case, tol=tol)
+            except CaseError as err:
+                print(f"{case.name}: no mixing indices yet ({err})", file=out)
+            else:
+                lacey = _last_lacey(case)
+                steady = summary["steady_state_time_s"]["lacey"]
+                if math.isfinite(steady):
+                    print(f"{case.name}: Lacey steady (within {tol}) from t = {steady:g} s"
+                          f" ({steady / period:.2f} rev); stopping at t = {latest:g} s", file=out)
+                    _record(case, steady_state_time_s=steady, stopped_because="steady")
+                    return 0
+        if latest >= cap - 1e-9:
+            print(f"{case.name}: cap of {cap:g} s ({cap / period:.2f} rev) reached; Lacey not"
+                  " yet steady", file=out)
+            _record(case, steady_state_time_s=math.nan, stopped_because="cap")
+            return 0
+        target = min(latest + check_revolutions * period, cap)
+        rc = run_case(case, end_time=target, progress_every=progress_every, out=out, note=note)
+        if rc != 0:
+            return rc
+
+
+def _last_lacey(case: Path) -> float:
+    import csv
+
+    rows = list(csv.DictReader(open(case / "postProcessing" / "indices.csv")))
+    return float(rows[-1].get("lacey") or "nan") if rows else math.nan

@@ -1,0 +1,56 @@
+"""Runs that stop when the mixing is steady (cases/steady.py), on the coarse drum."""
+
+from __future__ import annotations
+
+import io
+import json
+import shutil
+
+import pytest
+
+from cases.generate import generate
+from cases.scene import SceneError, load_scene
+from cases.steady import run_to_steady
+from conftest import requires_openfoam, run
+
+pytestmark = [requires_openfoam, pytest.mark.openfoam]
+
+
+def _case(tmp_path, coarse_case, **overrides):
+    scene = load_scene("size", cells=1400, stop_when_steady=True, **overrides)
+    case = generate(scene, tmp_path / "steady")
+    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+    run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+    return case
+
+
+def test_stops_once_lacey_is_steady(tmp_path, coarse_case):
+    # 60 rpm: a revolution is 1 s; with a tolerance of 1 any Lacey series is
+    # "steady" once it spans a revolution, so the run must stop after the
+    # first revolution, well before its cap of 3 s.
+    case = _case(tmp_path, coarse_case, rpm=60.0, end_time=3.0, write_interval=0.25)
+    out = io.StringIO()
+    assert run_to_steady(case, tol=1.0, out=out) == 0
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    assert status["stopped_because"] == "steady"
+    assert status["sim_time"] == pytest.approx(1.0)
+    assert status["steady_state_time_s"] == pytest.approx(0.0)
+    assert "Lacey steady" in out.getvalue()
+
+
+def test_stops_at_the_cap_and_resumes_to_it(tmp_path, coarse_case):
+    case = _case(tmp_path, coarse_case, end_time=0.4, write_interval=0.1)
+    out = io.StringIO()
+    assert run_to_steady(case, check_revolutions=0.2 / 30, out=out) == 0
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    assert status["stopped_because"] == "cap" and status["sim_time"] == pytest.approx(0.4)
+    assert (case / "postProcessing" / "indices.csv").exists()
+    # a second call finds the cap reached and runs nothing
+    out = io.StringIO()
+    assert run_to_steady(case, out=out) == 0
+    assert "cap of 0.4 s" in out.getvalue() and "t =" not in out.getvalue()
+
+
+def test_needs_two_solids():
+    with pytest.raises(SceneError, match="stop_when_steady"):
+        load_scene("monodisperse", stop_when_steady=True)
