@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""The reference study's Figures 2-7 from our runs, and a study-vs-ours table.
+
+Figures (volume-fraction maps at the latest written time, one colour scale
+from 0 to alphaMax, real cell polygons):
+
+- ``fig2-3_size.png``: the size scene, 175 um and 1000 um (study Figs 2-3);
+- ``fig4-5_density.png``: the density scene, 1760 and 3000 kg/m3 (Figs 4-5);
+- ``fig6-7_fill.png``: fill10, fill15, fill20 (rows), CaCO3 and Al2O3
+  (columns) (Figs 6-7).
+
+Table (``study_vs_ours.csv``, also printed as Markdown): per scene, what the
+study reports and what our run shows: revolutions run, final Lacey and Poole
+indices, the radial segregation index (positive: the small phase nearer the
+core of the bed), the large phase's depth below the surface against the
+small phase's, steady-state time and tau (from ``drum-post indices``).
+
+A scene whose case has not run (or has no indices yet) is listed as such;
+the others are still drawn.
+
+Usage::
+
+    python scripts/study_figures.py [--cases-dir cases] [-o docs/results/study]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+from postprocess.compare import montage
+from postprocess.io import CaseError, DrumCase
+from postprocess.tables import write_table
+
+ROOT = Path(__file__).resolve().parent.parent
+
+#: figure file -> scenes (one row each)
+FIGURES = {
+    "fig2-3_size.png": ["size"],
+    "fig4-5_density.png": ["density"],
+    "fig6-7_fill.png": ["fill10", "fill15", "fill20"],
+}
+
+#: what the study reports (seeds/003, section 3)
+STUDY = {
+    "size": "significant segregation: 175 um in the mid-section (core), 1000 um towards the"
+            " bottom (Figs 2-3)",
+    "density": "no significant segregation (Figs 4-5)",
+    "fill10": "considerable segregation, about the same at 10, 15 and 20 % (Figs 6-7)",
+    "fill15": "considerable segregation, about the same at 10, 15 and 20 % (Figs 6-7)",
+    "fill20": "considerable segregation, about the same at 10, 15 and 20 % (Figs 6-7)",
+}
+
+
+def _ours(case_dir: Path) -> dict:
+    row: dict = {"revolutions": math.nan, "lacey": math.nan, "poole": math.nan,
+                 "radial_segregation": math.nan, "depth_small": math.nan,
+                 "depth_large": math.nan, "steady_state_time_s": math.nan, "tau_s": math.nan,
+                 "run": "not run"}
+    indices = case_dir / "postProcessing" / "indices.csv"
+    if not indices.exists():
+        return row
+    rows = list(csv.DictReader(open(indices)))
+    last = rows[-1]
+    for key in ("revolutions", "lacey", "poole", "radial_segregation", "depth_small",
+                "depth_large"):
+        row[key] = float(last.get(key) or "nan")
+    summary_path = case_dir / "postProcessing" / "indices_summary.json"
+    if summary_path.exists():
+        summary = json.loads(summary_path.read_text())
+        row["steady_state_time_s"] = summary["steady_state_time_s"]["lacey"]
+        row["tau_s"] = summary["tau"]["tau_s"]
+    status_path = case_dir / "postProcessing" / "run_status.json"
+    status = json.loads(status_path.read_text()) if status_path.exists() else {}
+    row["run"] = status.get("stopped_because") or status.get("status", "unknown")
+    return row
+
+
+def study_figures(cases_dir: Path, out: Path) -> list[dict]:
+    """Write the figures and the table; return the table's rows."""
+    out.mkdir(parents=True, exist_ok=True)
+    for figure, scenes in FIGURES.items():
+        cases = []
+        for scene in scenes:
+            try:
+                case = DrumCase(cases_dir / scene)
+                if case.times():
+                    cases.append(case)
+            except CaseError:
+                pass
+        if cases:
+            print(montage(cases, out / figure, label_keys=["fill"] if len(scenes) > 1 else []))
+        else:
+            print(f"{figure}: none of {', '.join(scenes)} has run")
+    rows = [{"scene": s, "study": STUDY[s], **_ours(cases_dir / s)} for s in STUDY]
+    write_table(out / "study_vs_ours.csv", rows)
+    return rows
+
+
+def markdown(rows: list[dict]) -> str:
+    head = ("| scene | study | revolutions | Lacey | Poole | radial segregation |"
+            " steady from [s] | tau [s] | run |")
+    lines = [head, "|" + "---|" * 9]
+    for r in rows:
+        lines.append(f"| {r['scene']} | {r['study']} | {r['revolutions']:.2f} | {r['lacey']:.3f}"
+                     f" | {r['poole']:.3f} | {r['radial_segregation']:+.3f}"
+                     f" | {r['steady_state_time_s']:.0f} | {r['tau_s']:.0f} | {r['run']} |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases-dir", type=Path, default=ROOT / "cases")
+    parser.add_argument("-o", "--output", type=Path, default=ROOT / "docs" / "results" / "study")
+    args = parser.parse_args(argv)
+    print(markdown(study_figures(args.cases_dir, args.output)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
