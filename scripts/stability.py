@@ -43,6 +43,7 @@ from postprocess.io import DrumCase
 #: monodisperse, air + one solid in twoPhaseEulerFoam; "size" is air + 175 and
 #: 1000 um in reactingMultiphaseEulerFoam with the multi-solid library)
 _SIZE = "size"
+_NPHASE = "reactingMultiphaseEulerFoam"
 HARD_CASES: dict[str, dict] = {
     "fill 30 %": {"fill": 0.30},
     "10 rpm": {"rpm": 10.0},
@@ -52,6 +53,12 @@ HARD_CASES: dict[str, dict] = {
     "restitution 0.99": {"restitution": 0.99},
     "175 um only": {"phases": [{"name": "particles", "diameter": 175e-6, "density": 1760.0}]},
     "700 cells": {"cells": 700},
+    # the two cases above whose solids mass drifts in twoPhaseEulerFoam, in
+    # the N-phase solver with the library (the air as reference phase)
+    "packed at alphaMax, N-phase solver": {"alpha_initial": 0.6199, "solver": _NPHASE},
+    "175 um only, N-phase solver": {
+        "phases": [{"name": "particles", "diameter": 175e-6, "density": 1760.0}],
+        "solver": _NPHASE},
     "bidisperse: fill 30 %": {"scene": _SIZE, "fill": 0.30},
     "bidisperse: 10 rpm": {"scene": _SIZE, "rpm": 10.0},
     "bidisperse: 30 rpm": {"scene": _SIZE, "rpm": 30.0},
