@@ -205,6 +205,35 @@ def _commands(case: Path, solver: str, n_procs: int) -> tuple[list[list[str]], l
     return prep, [*mpirun, solver, "-parallel"]
 
 
+def set_aside_incomplete(case: Path) -> list[Path]:
+    """Rename newest time folders that lack a field of ``0/`` to ``<time>.incomplete``.
+
+    A run killed while writing (the machine or session going away) can leave
+    a time with only some of its fields; resuming from it fails. Such a time
+    is kept, renamed, and the run resumes from the newest complete one.
+    """
+    needed = {f.name for f in (case / "0").iterdir() if f.is_file()} if (case / "0").is_dir() else set()
+    moved = []
+    for t in reversed(written_times(case)):
+        if t <= 0:
+            break
+        folder = next(d for d in case.iterdir() if d.is_dir() and _is_time(d.name, t))
+        if needed <= {f.name for f in folder.iterdir()}:
+            break
+        target = folder.with_name(folder.name + ".incomplete")
+        shutil.rmtree(target, ignore_errors=True)
+        folder.rename(target)
+        moved.append(target)
+    return moved
+
+
+def _is_time(name: str, t: float) -> bool:
+    try:
+        return float(name) == t
+    except ValueError:
+        return False
+
+
 def run_case(case: Path, resume: bool = True, end_time: float | None = None,
              progress_every: float = 10.0, out=sys.stdout,
              note: Callable[[], str] | None = None) -> int:
@@ -237,6 +266,10 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
     status_path.parent.mkdir(exist_ok=True)
     previous = json.loads(status_path.read_text()) if status_path.exists() else {}
 
+    if resume:
+        for folder in set_aside_incomplete(case):
+            print(f"{case.name}: {folder.name}: an incompletely written time, set aside",
+                  file=out)
     times = written_times(case)
     latest = times[-1] if times else 0.0
     resume_from = latest if (resume and latest > 0) else None

@@ -16,7 +16,7 @@ every case runs in CI (tests/test_stability.py).
 Usage::
 
     python scripts/stability.py [--sim-time 0.3 | --revolutions 2] [--only NAME ...]
-        [-o docs/results/stability.csv]
+        [-o docs/results/stability.csv] [--workdir run/stability]
 """
 
 from __future__ import annotations
@@ -123,7 +123,16 @@ def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
     scene = load_scene(base, end_time=sim_time,
                        write_interval=write_interval or sim_time / 3, **overrides)
     case = workdir / "".join(ch if ch.isalnum() else "_" for ch in name)
-    generate(scene, case)
+    if (case / "scene.json").exists() and (case / "0").is_dir():
+        # a case left by an earlier, stopped call: resume it (same scene)
+        from cases.generate import read_scene
+
+        if read_scene(case) != scene:
+            raise SystemExit(f"{case} holds another scene than hard case '{name}';"
+                             " remove it or use another --workdir")
+        mesh_from = None
+    else:
+        generate(scene, case)
     if mesh_from is not None and json.loads((mesh_from / "scene.json").read_text())[
             "derived"]["mesh_cells"] == json.loads((case / "scene.json").read_text())[
             "derived"]["mesh_cells"]:
@@ -147,20 +156,33 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--revolutions", type=float, help="run this many revolutions instead")
     parser.add_argument("--only", nargs="*")
     parser.add_argument("-o", "--output", type=Path)
+    parser.add_argument("--workdir", type=Path,
+                        help="keep the cases here (default: a temporary folder); a stopped"
+                             " call then resumes its cases, and cases already in --output"
+                             " are not run again")
     args = parser.parse_args(argv)
     names = [n for n in HARD_CASES if not args.only or n in args.only]
-    rows = []
+    done: dict[str, dict] = {}
+    if args.output and args.workdir and args.output.exists():
+        import csv
+
+        done = {r["case"]: r for r in csv.DictReader(open(args.output))}
+    rows = [done[n] for n in names if n in done]
     with tempfile.TemporaryDirectory(prefix="stability_") as tmp:
+        workdir = args.workdir or Path(tmp)
+        workdir.mkdir(parents=True, exist_ok=True)
         for name in names:
+            if name in done:
+                continue
             rpm = HARD_CASES[name].get("rpm", 2.0)
             sim = args.revolutions * 60.0 / rpm if args.revolutions else args.sim_time
-            row = run_hard_case(name, sim, Path(tmp))
+            row = run_hard_case(name, sim, workdir)
             rows.append(row)
             print(" | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row.values()),
                   flush=True)
-    if args.output:
-        write_table(args.output, rows)
-    return 0 if all(r["healthy"] for r in rows) else 1
+            if args.output:  # after every case: a stopped call loses nothing
+                write_table(args.output, [r for n in names for r in rows if r["case"] == n])
+    return 0 if all(str(r["healthy"]) == "True" for r in rows) else 1
 
 
 if __name__ == "__main__":

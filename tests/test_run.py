@@ -58,3 +58,18 @@ def test_results_table_lists_every_committed_summary(capsys):
     lines = capsys.readouterr().out.splitlines()
     assert len(lines) == 2 + len(summaries)
     assert all(line.count("|") == lines[0].count("|") for line in lines)
+
+
+def test_an_incompletely_written_time_is_set_aside(tmp_path):
+    from cases.run import set_aside_incomplete, written_times
+
+    case = tmp_path / "c"
+    for t, fields in (("0", ["U", "p", "alpha.a"]), ("1", ["U", "p", "alpha.a", "extra"]),
+                      ("2", ["U", "alpha.a"])):
+        (case / t).mkdir(parents=True)
+        for f in fields:
+            (case / t / f).write_text("x")
+    moved = set_aside_incomplete(case)
+    assert [m.name for m in moved] == ["2.incomplete"]
+    assert written_times(case) == [0.0, 1.0]
+    assert set_aside_incomplete(case) == []
