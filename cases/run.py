@@ -189,6 +189,14 @@ def _set_start(case: Path, resume_from: float | None, end_time: float | None) ->
         control["startFrom"] = "latestTime" if resume_from else "startTime"
         if end_time is not None:
             control["endTime"] = end_time
+        if resume_from:
+            # A time written on a stop signal can carry more digits than
+            # timePrecision (the solver widens it to name the folder); read
+            # back with fewer, its name is not found ("cannot find file").
+            name = _time_folder(case, resume_from).name
+            digits = len(name.replace("-", "").replace(".", "").lstrip("0"))
+            if digits > int(control.get("timePrecision", 6)):
+                control["timePrecision"] = digits
 
 
 def _commands(case: Path, solver: str, n_procs: int) -> tuple[list[list[str]], list[str]]:
@@ -206,25 +214,36 @@ def _commands(case: Path, solver: str, n_procs: int) -> tuple[list[list[str]], l
 
 
 def set_aside_incomplete(case: Path) -> list[Path]:
-    """Rename newest time folders that lack a field of ``0/`` to ``<time>.incomplete``.
+    """Rename newest time folders with fewer fields than the one before to ``<time>.incomplete``.
 
     A run killed while writing (the machine or session going away) can leave
     a time with only some of its fields; resuming from it fails. Such a time
-    is kept, renamed, and the run resumes from the newest complete one.
+    is kept, renamed, and the run resumes from the newest complete one. The
+    first written time is compared with the phase fractions, velocities and
+    pressure of ``0/`` (not every field of ``0/`` is written again).
     """
-    needed = {f.name for f in (case / "0").iterdir() if f.is_file()} if (case / "0").is_dir() else set()
     moved = []
-    for t in reversed(written_times(case)):
-        if t <= 0:
-            break
-        folder = next(d for d in case.iterdir() if d.is_dir() and _is_time(d.name, t))
-        if needed <= {f.name for f in folder.iterdir()}:
-            break
-        target = folder.with_name(folder.name + ".incomplete")
+    while True:
+        times = [t for t in written_times(case) if t > 0]
+        if not times:
+            return moved
+        newest = _time_folder(case, times[-1])
+        if len(times) > 1:
+            needed = {f.name for f in _time_folder(case, times[-2]).iterdir() if f.is_file()}
+        else:
+            zero = case / "0"
+            needed = {f.name for f in zero.iterdir() if f.is_file() and f.name.startswith(
+                ("alpha.", "U.", "p"))} if zero.is_dir() else set()
+        if needed <= {f.name for f in newest.iterdir() if f.is_file()}:
+            return moved
+        target = newest.with_name(newest.name + ".incomplete")
         shutil.rmtree(target, ignore_errors=True)
-        folder.rename(target)
+        newest.rename(target)
         moved.append(target)
-    return moved
+
+
+def _time_folder(case: Path, t: float) -> Path:
+    return next(d for d in case.iterdir() if d.is_dir() and _is_time(d.name, t))
 
 
 def _is_time(name: str, t: float) -> bool:

@@ -10,7 +10,7 @@ import pytest
 from foamlib import FoamFile
 
 from cases.generate import generate
-from cases.run import run_case
+from cases.run import run_case, written_times
 from cases.scene import load_scene
 from postprocess.io import DrumCase, _boundary, _faces
 
@@ -211,7 +211,14 @@ def test_sigterm_to_the_driver_stops_the_solver(coarse_case, tmp_path):
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     assert status["status"] == "interrupted"
     # the solver wrote the time it had reached before it stopped
-    assert DrumCase(case).times()[-1] > 0
+    stopped = max(written_times(case))
+    assert stopped > 0
+    # ... and the run resumes from it, whatever digits its folder name has
+    assert run_case(case, end_time=stopped + 0.01, progress_every=600) == 0
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    assert status["status"] == "finished"
+    assert status["start_time"] == pytest.approx(stopped)
+    assert status["sim_time"] >= stopped + 0.01 - 1e-9  # to endTime (the last step may pass it)
 
 
 def test_two_rank_run_matches_the_serial_run(coarse_case, tmp_path):

@@ -64,12 +64,14 @@ def test_an_incompletely_written_time_is_set_aside(tmp_path):
     from cases.run import set_aside_incomplete, written_times
 
     case = tmp_path / "c"
-    for t, fields in (("0", ["U", "p", "alpha.a"]), ("1", ["U", "p", "alpha.a", "extra"]),
-                      ("2", ["U", "alpha.a"])):
+    # "alphat.air" of 0/ is never written again (a laminar air), not a sign
+    for t, fields in (("0", ["U.a", "p", "alpha.a", "alphat.air"]),
+                      ("1", ["U.a", "p", "alpha.a", "extra"]),
+                      ("2", ["U.a", "p", "alpha.a", "extra"]), ("3", ["U.a", "alpha.a"])):
         (case / t).mkdir(parents=True)
         for f in fields:
             (case / t / f).write_text("x")
     moved = set_aside_incomplete(case)
-    assert [m.name for m in moved] == ["2.incomplete"]
-    assert written_times(case) == [0.0, 1.0]
+    assert [m.name for m in moved] == ["3.incomplete"]
+    assert written_times(case) == [0.0, 1.0, 2.0]
     assert set_aside_incomplete(case) == []
