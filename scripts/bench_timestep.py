@@ -114,7 +114,9 @@ def profile_split(case: Path, time: float, top: int = 6) -> str:
     entries = re.findall(r'description\s+"([^"]+)";.*?totalTime\s+([0-9.eE+-]+);', text, re.S)
     totals = {}
     for desc, total in entries:
-        if not desc.startswith("time.run()"):  # the whole run, under the case's name
+        # "time.run()": the whole run under the case's name; "lduMatrix::":
+        # the linear solvers, nested inside their fvMatrix::solve entries
+        if not desc.startswith(("time.run()", "lduMatrix::")):
             totals[desc] = totals.get(desc, 0.0) + float(total)
     main = max(totals.values()) if totals else 0.0
     parts = sorted(((t, d) for d, t in totals.items() if t < main), reverse=True)[:top]
