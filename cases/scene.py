@@ -132,6 +132,7 @@ class Scene:
     n_alpha_subcycles: int = 2
     momentum_predictor: bool = False
     face_momentum: bool = False
+    partial_elimination: bool = False
     implicit_phase_pressure: bool = True
     alpha_scheme: str = "vanLeer"
     u_scheme: str = "limitedLinearV 1"
