@@ -297,6 +297,10 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
     _set_start(case, resume_from, end_time)
     if resume_from is not None and latest >= target - 1e-9:
         print(f"{case.name}: already at t = {latest:g} s >= endTime {target:g} s", file=out)
+        if previous and previous.get("status") != "finished":
+            # stopped after its last write reached the end (a signal then)
+            previous.update(status="finished", message="", sim_time=latest)
+            status_path.write_text(json.dumps(previous, indent=2) + "\n")
         return 0
 
     status = RunStatus(solver=solver, start_time=latest if resume_from else 0.0,

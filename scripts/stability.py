@@ -182,6 +182,9 @@ def main(argv: list[str] | None = None) -> int:
                   flush=True)
             if args.output:  # after every case: a stopped call loses nothing
                 write_table(args.output, [r for n in names for r in rows if r["case"] == n])
+            if row["status"] == "interrupted":  # asked to stop: not the next case either
+                print("stopped by a signal; run again to resume", file=sys.stderr)
+                return 2
     return 0 if all(str(r["healthy"]) == "True" for r in rows) else 1
 
 
