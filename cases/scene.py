@@ -121,6 +121,9 @@ class Scene:
     end_time: float = 90.0
     # two solids: stop once the Lacey index is steady (end_time is the cap)
     stop_when_steady: bool = False
+    #: ... but not before this many revolutions: a well-mixed start keeps
+    #: Lacey near 1 until segregation sets in, which is "steady" too early
+    min_revolutions: float = 5.0
     delta_t: float = 1e-3
     adjust_time_step: bool = True
     max_co: float = 1.0
@@ -366,6 +369,9 @@ def validate(scene: Scene) -> None:
     if not 0.0 < scene.friction_angle < 90.0:
         raise SceneError(f"parameter 'friction_angle' is in degrees, in (0, 90), got"
                          f" {scene.friction_angle}")
+    if scene.min_revolutions < 0:
+        raise SceneError(f"parameter 'min_revolutions' must not be negative, got"
+                         f" {scene.min_revolutions}")
     if scene.stop_when_steady and len(scene.phases) != 2:
         raise SceneError("parameter 'stop_when_steady' needs two granular phases (the Lacey"
                          f" index), the scene has {len(scene.phases)}")

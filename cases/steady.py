@@ -4,9 +4,11 @@ The run goes one revolution (``check_revolutions``) at a time through
 :func:`cases.run.run_case`, so it resumes from the last written time like
 any run. After each stretch the mixing indices of every written time are
 computed (``drum-post indices``: :func:`postprocess.mixing.mixing_report`),
-and the run stops as soon as the Lacey index has stayed within ``tol`` for a
-revolution (:func:`postprocess.timeseries.steady_state_time`), or when the
-scene's ``end_time`` (the cap) is reached. Progress lines carry the latest
+and the run stops once the Lacey index has stayed within ``tol`` for a
+revolution (:func:`postprocess.timeseries.steady_state_time`) and the run
+has made the scene's ``min_revolutions`` (a well-mixed start is "steady"
+until segregation sets in), or when the scene's ``end_time`` (the cap) is
+reached. Progress lines carry the latest
 Lacey index; the outcome is added to ``postProcessing/run_status.json``
 (``steady_state_time_s``, ``stopped_because``).
 """
@@ -63,7 +65,7 @@ def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY
             else:
                 lacey = _last_lacey(case)
                 steady = summary["steady_state_time_s"]["lacey"]
-                if math.isfinite(steady):
+                if math.isfinite(steady) and latest >= scene.min_revolutions * period - 1e-9:
                     print(f"{case.name}: Lacey steady (within {tol}) from t = {steady:g} s"
                           f" ({steady / period:.2f} rev); stopping at t = {latest:g} s", file=out)
                     _record(case, steady_state_time_s=steady, stopped_because="steady")

@@ -73,7 +73,7 @@ def _ours(case_dir: Path) -> dict:
     if summary_path.exists():
         summary = json.loads(summary_path.read_text())
         row["steady_state_time_s"] = summary["steady_state_time_s"]["lacey"]
-        row["tau_s"] = summary["tau"]["tau_s"]
+        row["tau_s"] = summary["tau"]["tau_s"] if summary["tau"]["fitted"] else math.nan
     status_path = case_dir / "postProcessing" / "run_status.json"
     status = json.loads(status_path.read_text()) if status_path.exists() else {}
     row["run"] = status.get("stopped_because") or status.get("status", "unknown")

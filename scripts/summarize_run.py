@@ -76,7 +76,7 @@ def summarize(case: Path, out: Path) -> dict:
         "wall_seconds": wall,
         "wall_seconds_per_revolution": wall / sim * period if sim and sim > 0 else math.nan,
         "run_status": status.get("status", "unknown"),
-        "settings": {k: scene[k] for k in ("solver", "delta_t", "adjust_time_step", "max_co",
+        "settings": {k: scene.get(k) for k in ("solver", "delta_t", "adjust_time_step", "max_co",
                                            "max_delta_t", "face_momentum", "friction_angle",
                                            "alpha_min_friction", "frictional_stress_model",
                                            "radial_model", "restitution", "fill",

@@ -28,7 +28,8 @@ def test_stops_once_lacey_is_steady(tmp_path, coarse_case):
     # 60 rpm: a revolution is 1 s; with a tolerance of 1 any Lacey series is
     # "steady" once it spans a revolution, so the run must stop after the
     # first revolution, well before its cap of 3 s.
-    case = _case(tmp_path, coarse_case, rpm=60.0, end_time=3.0, write_interval=0.25)
+    case = _case(tmp_path, coarse_case, rpm=60.0, end_time=3.0, write_interval=0.25,
+                 min_revolutions=1.0)
     out = io.StringIO()
     assert run_to_steady(case, tol=1.0, out=out) == 0
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
@@ -49,6 +50,15 @@ def test_stops_at_the_cap_and_resumes_to_it(tmp_path, coarse_case):
     out = io.StringIO()
     assert run_to_steady(case, out=out) == 0
     assert "cap of 0.4 s" in out.getvalue() and "t =" not in out.getvalue()
+
+
+def test_not_before_min_revolutions(tmp_path, coarse_case):
+    # the same steady series, but two revolutions required first
+    case = _case(tmp_path, coarse_case, rpm=60.0, end_time=3.0, write_interval=0.25,
+                 min_revolutions=2.0)
+    assert run_to_steady(case, tol=1.0, out=io.StringIO()) == 0
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    assert status["stopped_because"] == "steady" and status["sim_time"] == pytest.approx(2.0)
 
 
 def test_needs_two_solids():
