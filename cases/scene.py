@@ -412,7 +412,23 @@ def load_table(path: Path = SCENES_FILE) -> dict[str, dict[str, Any]]:
         raise SceneError(f"scene table {path}: unknown table '{sorted(unknown)[0]}'"
                          " (only [defaults] and [scenes.NAME])")
     defaults = table.get("defaults", {})
-    return {name: {**defaults, **values} for name, values in table.get("scenes", {}).items()}
+    scenes = table.get("scenes", {})
+
+    def resolve(name: str, seen: tuple[str, ...]) -> dict[str, Any]:
+        """A scene's own values over those of the scene it ``inherits`` from."""
+        values = dict(scenes[name])
+        parent = values.pop("inherits", None)
+        if parent is None:
+            return values
+        if parent not in scenes:
+            raise SceneError(f"scene table {path}: scene '{name}' inherits from unknown"
+                             f" scene '{parent}'")
+        if parent in seen:
+            raise SceneError(f"scene table {path}: 'inherits' loops: {' -> '.join(seen)}"
+                             f" -> {parent}")
+        return {**resolve(parent, (*seen, parent)), **values}
+
+    return {name: {**defaults, **resolve(name, (name,))} for name in scenes}
 
 
 def load_scene(name: str, path: Path = SCENES_FILE, **overrides: Any) -> Scene:

@@ -232,14 +232,23 @@ def test_three_phase_bed_settles_without_overpacking(tmp_path):
     assert total_t.max() > 0.52
 
 
-@pytest.mark.slow
-def test_three_phase_drum_half_revolution(tmp_path):
-    """The size scene on the coarse drum for half a revolution (15 s)."""
+def _coarse_drum(tmp: Path, name: str, coarse_case: Path, scene_name: str, **overrides) -> Path:
+    """A scene on the coarse drum, reusing the session's coarse mesh."""
+    import shutil
+
     from cases.generate import generate
     from cases.scene import load_scene
 
-    scene = load_scene("size", cells=1400, end_time=15.0, write_interval=1.0)
-    case = generate(scene, tmp_path / "size")
+    case = generate(load_scene(scene_name, cells=1400, **overrides), tmp / name)
+    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+    return case
+
+
+@pytest.mark.slow
+def test_three_phase_drum_half_revolution(tmp_path, coarse_case):
+    """The size scene on the coarse drum for half a revolution (15 s)."""
+    case = _coarse_drum(tmp_path, "size", coarse_case, "size", end_time=15.0,
+                        write_interval=1.0, stop_when_steady=False)
     run(["./Allrun"], case, "Allrun")
     import csv
 
@@ -266,7 +275,7 @@ def _bed(case: Path, t0: float) -> dict[str, float]:
 
 
 @pytest.mark.slow
-def test_one_solid_reproduces_the_two_phase_solver(tmp_path):
+def test_one_solid_reproduces_the_two_phase_solver(tmp_path, coarse_case):
     """Monodisperse drum, coarse mesh, 6 s: the library in the N-phase solver
     against v1912's kinetic theory in twoPhaseEulerFoam.
 
@@ -282,15 +291,11 @@ def test_one_solid_reproduces_the_two_phase_solver(tmp_path):
     5 deg (about twice the avalanche amplitude), largest packed fraction
     within 0.01, mean solids speed in the bed within 25 %.
     """
-    from cases.generate import generate
-    from cases.scene import load_scene
-
     results = {}
     for solver, extra in (("twoPhaseEulerFoam", {}),
                           ("reactingMultiphaseEulerFoam", {"dilatation_dissipation": False})):
-        scene = load_scene("monodisperse", cells=1400, end_time=6.0, write_interval=1.0,
-                           solver=solver, **extra)
-        case = generate(scene, tmp_path / solver)
+        case = _coarse_drum(tmp_path, solver, coarse_case, "monodisperse", end_time=6.0,
+                            write_interval=1.0, solver=solver, **extra)
         run(["./Allrun"], case, "Allrun")
         results[solver] = _bed(case, 3.0)
     two, multi = results["twoPhaseEulerFoam"], results["reactingMultiphaseEulerFoam"]

@@ -218,7 +218,10 @@ def test_sigterm_to_the_driver_stops_the_solver(coarse_case, tmp_path):
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     assert status["status"] == "finished"
     assert status["start_time"] == pytest.approx(stopped)
-    assert status["sim_time"] >= stopped + 0.01 - 1e-9  # to endTime (the last step may pass it)
+    # it ran on from there (the driver's last parsed time can trail endTime
+    # by a step, so the end is checked in the solver's own log)
+    assert status["sim_time"] > stopped
+    assert log.read_text().rstrip().endswith("End")
 
 
 def test_two_rank_run_matches_the_serial_run(coarse_case, tmp_path):

@@ -134,3 +134,14 @@ def test_layered_bed_splits_the_segment_area_by_fraction():
 def test_unknown_initial_state_is_named():
     with pytest.raises(SceneError, match="initial_state"):
         load_scene("size", initial_state="stirred")
+
+
+@pytest.mark.parametrize("scenes, message", [
+    ('[scenes.a]\ninherits = "b"\n', "unknown scene 'b'"),
+    ('[scenes.a]\ninherits = "b"\n[scenes.b]\ninherits = "a"\n', "loops"),
+])
+def test_bad_inherits_is_named(tmp_path, scenes, message):
+    path = tmp_path / "table.toml"
+    path.write_text(scenes)
+    with pytest.raises(SceneError, match=message):
+        load_table(path)

@@ -302,6 +302,8 @@ Foam::RASModels::multiSolidKineticTheoryModel::granularPressureCoeff
 {
     const volScalarField alpha(max(alpha_, scalar(0)));
     const volScalarField& rho = phase_.rho();
+    const volScalarField alphasTot(alphas());
+    const volScalarField xiTot(xi());
 
     volScalarField sum
     (
@@ -313,7 +315,7 @@ Foam::RASModels::multiSolidKineticTheoryModel::granularPressureCoeff
         sum +=
             pressurePairCoeff(solids[n])
            *max(solids[n].alpha_, scalar(0))
-           *g0(solids[n]);
+           *g0(solids[n], alphasTot, xiTot);
     }
 
     return rho*alpha*(1 + 2*sum);
@@ -470,10 +472,22 @@ Foam::RASModels::multiSolidKineticTheoryModel::g0
     const multiSolidKineticTheoryModel& other
 ) const
 {
+    return g0(other, alphas(), xi());
+}
+
+
+Foam::tmp<Foam::volScalarField>
+Foam::RASModels::multiSolidKineticTheoryModel::g0
+(
+    const multiSolidKineticTheoryModel& other,
+    const volScalarField& alphasTot,
+    const volScalarField& xiTot
+) const
+{
     return radialModel_->g0
     (
-        alphas(),
-        xi(),
+        alphasTot,
+        xiTot,
         phase_.d(),
         other.phase_.d(),
         alphaMinFriction_,
@@ -485,13 +499,15 @@ Foam::RASModels::multiSolidKineticTheoryModel::g0
 Foam::tmp<Foam::volScalarField>
 Foam::RASModels::multiSolidKineticTheoryModel::g0prime
 (
-    const multiSolidKineticTheoryModel& other
+    const multiSolidKineticTheoryModel& other,
+    const volScalarField& alphasTot,
+    const volScalarField& xiTot
 ) const
 {
     return radialModel_->g0prime
     (
-        alphas(),
-        xi(),
+        alphasTot,
+        xiTot,
         phase_.d(),
         other.phase_.d(),
         alphaMinFriction_,
@@ -573,6 +589,7 @@ Foam::RASModels::multiSolidKineticTheoryModel::pPrime() const
     const UPtrList<const multiSolidKineticTheoryModel> solids(this->solids());
     const volScalarField& rho = phase_.rho();
     const volScalarField alphasTot(alphas());
+    const volScalarField xiTot(xi());
 
     volScalarField sumG0(0*alphasTot);
     volScalarField sumG0prime(0*alphasTot);
@@ -582,8 +599,8 @@ Foam::RASModels::multiSolidKineticTheoryModel::pPrime() const
         (
             pressurePairCoeff(solids[n])*max(solids[n].alpha_, scalar(0))
         );
-        sumG0 += cAlpha*g0(solids[n]);
-        sumG0prime += cAlpha*g0prime(solids[n]);
+        sumG0 += cAlpha*g0(solids[n], alphasTot, xiTot);
+        sumG0prime += cAlpha*g0prime(solids[n], alphasTot, xiTot);
     }
 
     tmp<volScalarField> tpPrime

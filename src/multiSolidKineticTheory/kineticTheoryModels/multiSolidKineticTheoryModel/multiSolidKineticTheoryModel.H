@@ -314,10 +314,21 @@ public:
                 const multiSolidKineticTheoryModel& other
             ) const;
 
-            //- Its derivative with alpha_s at fixed composition
+            //- The same, given the mixture's alphas() and xi()
+            //  (computed once by a caller that needs every pair)
+            tmp<volScalarField> g0
+            (
+                const multiSolidKineticTheoryModel& other,
+                const volScalarField& alphasTot,
+                const volScalarField& xiTot
+            ) const;
+
+            //- d g0 / d alpha_s at fixed composition, given alphas() and xi()
             tmp<volScalarField> g0prime
             (
-                const multiSolidKineticTheoryModel& other
+                const multiSolidKineticTheoryModel& other,
+                const volScalarField& alphasTot,
+                const volScalarField& xiTot
             ) const;
 
 
