@@ -12,7 +12,7 @@ is only replaced with ``force=True``; a case that already holds results
 Command line (``drum-case``)::
 
     drum-case generate SCENE [-o DIR] [--set key=value ...] [--force]
-    drum-case run CASE [--no-resume] [--end-time T] [--until-steady]
+    drum-case run CASE [--no-resume] [--end-time T] [--until-steady [--keep-all-times]]
     drum-case list
     drum-case sweep SPEC.toml [--dry-run] [--slurm] [--retry-failed]
 """
@@ -287,6 +287,8 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--end-time", type=float, help="override endTime [s] (the cap with --until-steady)")
     r.add_argument("--until-steady", action="store_true",
                    help="two solids: stop once the Lacey index is steady (scene stop_when_steady)")
+    r.add_argument("--keep-all-times", action="store_true",
+                   help="with --until-steady: do not thin older times to their solids fractions")
     sub.add_parser("list", help="list the scenes of the table")
     sw = sub.add_parser("sweep", help="generate and run a parameter sweep from a TOML spec")
     sw.add_argument("spec", type=Path)
@@ -311,7 +313,7 @@ def main(argv: list[str] | None = None) -> int:
                                      and args.end_time is None):
                 from cases.steady import run_to_steady
 
-                return run_to_steady(args.case, cap=args.end_time)
+                return run_to_steady(args.case, cap=args.end_time, thin=not args.keep_all_times)
             return run_case(args.case, resume=not args.no_resume, end_time=args.end_time)
         elif args.command == "sweep":
             from cases.sweep import load_sweep, run_sweep

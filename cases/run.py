@@ -95,12 +95,16 @@ class RunStatus:
     sim_time: float = 0.0
     end_time: float = 0.0
     period: float = 0.0
-    steps: int = 0
+    steps: int = 0                    # this invocation
+    steps_total: int = 0              # all invocations
     wall_seconds: float = 0.0         # this invocation
     wall_seconds_total: float = 0.0   # all invocations, from the previous status
     sim_seconds_total: float = 0.0
     message: str = ""
     pid: int = 0                      # the driver's process, while running
+    #: the solver's peak resident memory (VmHWM) over all invocations [MB];
+    #: serial runs only (in parallel the driver sees mpirun, not the ranks)
+    peak_memory_mb: float = math.nan
     log_tail: list[str] = field(default_factory=list)
 
     @property
@@ -183,6 +187,54 @@ def check_solver(solver: str) -> str:
     return path
 
 
+def _peak_memory_mb(pid: int) -> float:
+    """The peak resident memory of a running process, from /proc [MB]."""
+    try:
+        for line in open(f"/proc/{pid}/status"):
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return math.nan
+
+
+def _or_nan(x: float) -> float:
+    """Sort key that ranks NaN lowest (max of a measured value and "unknown")."""
+    return -math.inf if math.isnan(x) else x
+
+
+def _aligned_stretches(case: Path, start: float, end: float, dt: float
+                       ) -> list[tuple[float, float | None]]:
+    """``(end time, write interval or None)`` of each stretch from start to end.
+
+    One stretch when both ends lie on the write grid (or writes are not
+    controlled by run time); else up to three: to the first grid time, on
+    the grid, and from the last grid time to ``end``. ``dt``: the grid's
+    spacing (the scene's write interval).
+    """
+    control = FoamFile(case / "system" / "controlDict")
+    if str(control.get("writeControl")) not in ("adjustableRunTime", "runTime"):
+        return [(end, None)]
+    tol = 1e-6 * dt
+    first = math.ceil(start / dt - 1e-6) * dt
+    last = math.floor(end / dt + 1e-6) * dt
+    if first > end - tol:           # no grid time up to the end: one short stretch
+        return [(end, None if abs(end - start - dt) <= tol else end - start)]
+    out: list[tuple[float, float | None]] = []
+    if first - start > tol:
+        out.append((first, first - start))
+    if last - first > tol:
+        out.append((last, None))
+    if end - last > tol:
+        out.append((end, end - last))
+    return out
+
+
+def _set_write_interval(case: Path, interval: float) -> None:
+    with FoamFile(case / "system" / "controlDict") as control:
+        control["writeInterval"] = float(f"{interval:.10g}")
+
+
 def _set_start(case: Path, resume_from: float | None, end_time: float | None) -> None:
     control = FoamFile(case / "system" / "controlDict")
     with control:
@@ -255,7 +307,7 @@ def _is_time(name: str, t: float) -> bool:
 
 def run_case(case: Path, resume: bool = True, end_time: float | None = None,
              progress_every: float = 10.0, out=sys.stdout,
-             note: Callable[[], str] | None = None) -> int:
+             note: Callable[[], str] | None = None, align_writes: bool = True) -> int:
     """Run (or resume) the solver of a generated case; return 0 on success.
 
     Parameters
@@ -270,6 +322,13 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
         Seconds between progress lines.
     note : callable, optional
         Text appended to each progress line (e.g. the latest mixing index).
+    align_writes : bool
+        Keep the written times on the case's write grid (multiples of
+        ``writeInterval``) and write the end time. OpenFOAM counts write
+        times from the time it starts at, so a run resumed from a time
+        written on a stop signal would otherwise write at shifted times, and
+        an end time off the grid would not be written at all: the run is
+        split into stretches, the first and last with their own interval.
     """
     from cases.generate import read_scene
 
@@ -302,6 +361,24 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
             previous.update(status="finished", message="", sim_time=latest)
             status_path.write_text(json.dumps(previous, indent=2) + "\n")
         return 0
+    if align_writes:
+        # the grid is the scene's, not the controlDict's: a run killed in a
+        # short stretch leaves that stretch's interval in the controlDict
+        grid = scene.write_interval
+        stretches = _aligned_stretches(case, latest if resume_from else 0.0, target, grid)
+        if stretches != [(target, None)]:
+            try:
+                for stop, interval in stretches:
+                    _set_write_interval(case, interval or grid)
+                    rc = run_case(case, resume=True, end_time=stop,
+                                  progress_every=progress_every, out=out, note=note,
+                                  align_writes=False)
+                    if rc:
+                        return rc
+            finally:
+                _set_write_interval(case, grid)
+            return 0
+        _set_write_interval(case, grid)
 
     status = RunStatus(solver=solver, start_time=latest if resume_from else 0.0,
                        sim_time=latest if resume_from else 0.0, end_time=target,
@@ -309,7 +386,11 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                        wall_seconds_total=float(previous.get("wall_seconds_total", 0.0))
                        if resume_from else 0.0,
                        sim_seconds_total=float(previous.get("sim_seconds_total", 0.0))
-                       if resume_from else 0.0)
+                       if resume_from else 0.0,
+                       peak_memory_mb=float(previous.get("peak_memory_mb", math.nan))
+                       if resume_from else math.nan,
+                       steps_total=int(previous.get("steps_total", previous.get("steps", 0)))
+                       if resume_from else 0)
     log_path = case / f"log.{solver}"
     status_path.write_text(json.dumps(asdict(status), indent=2) + "\n")   # "running"
     prep, cmd = _commands(case, solver, scene.n_procs)
@@ -347,6 +428,10 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                 if m:
                     status.sim_time = float(m.group(1))
                     status.steps += 1
+                    status.steps_total += 1
+                    if scene.n_procs == 1 and status.steps % 50 == 1:
+                        status.peak_memory_mb = max(_peak_memory_mb(proc.pid),
+                                                    status.peak_memory_mb, key=_or_nan)
                     continue
                 m = _DT.match(line)
                 if m:

@@ -35,11 +35,18 @@ def _record(case: Path, **values) -> None:
 
 
 def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY_TOL,
-                  progress_every: float = 10.0, out=sys.stdout, cap: float | None = None) -> int:
+                  progress_every: float = 10.0, out=sys.stdout, cap: float | None = None,
+                  thin: bool = True) -> int:
     """Run ``case`` until its Lacey index is steady or the cap; 0 on success.
 
-    ``cap`` [s] defaults to the scene's ``end_time``.
+    ``cap`` [s] defaults to the scene's ``end_time``. With ``thin``, after
+    each stretch's indices, the times older than a revolution keep only
+    their solids fractions, except one whole time per revolution
+    (:func:`cases.storage.thin_written_times`): the case stays near 100 MB
+    over 20 revolutions instead of about 1 GB.
     """
+    from cases.storage import case_size_mb, thin_written_times
+
     from postprocess.io import CaseError
     from postprocess.mixing import mixing_report
 
@@ -64,6 +71,12 @@ def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY
                 print(f"{case.name}: no mixing indices yet ({err})", file=out)
             else:
                 lacey = _last_lacey(case)
+                if thin:
+                    done = thin_written_times(case, whole_every=period, recent=period)
+                    if done.thinned:
+                        print(f"{case.name}: {done.thinned} older times thinned to their solids"
+                              f" fractions ({done.freed_bytes / 1e6:.0f} MB freed; case now"
+                              f" {case_size_mb(case):.0f} MB)", file=out)
                 steady = summary["steady_state_time_s"]["lacey"]
                 if math.isfinite(steady) and latest >= scene.min_revolutions * period - 1e-9:
                     print(f"{case.name}: Lacey steady (within {tol}) from t = {steady:g} s"

@@ -62,8 +62,15 @@ def raster_points(radius: float, n: int = 200) -> np.ndarray:
     return np.column_stack([x[inside], y[inside]])
 
 
-def _fields(case: DrumCase, time: float) -> dict[str, np.ndarray]:
-    out = {f"alpha.{p}": case.field(f"alpha.{p}", time) for p in case.solid_phases}
+def phase_fields(case: DrumCase, time: float | list[float]) -> dict[str, np.ndarray]:
+    """The compared fields of ``case``: ``alpha.<phase>`` and ``x``.
+
+    At one written ``time``, or averaged over a list of times (``x`` then
+    comes from the averaged fractions).
+    """
+    times = time if isinstance(time, list) else [time]
+    out = {f"alpha.{p}": np.mean([case.field(f"alpha.{p}", t) for t in times], axis=0)
+           for p in case.solid_phases}
     if len(case.solid_phases) == 2:
         from postprocess.mixing import small_and_large
 
@@ -77,7 +84,16 @@ def _fields(case: DrumCase, time: float) -> dict[str, np.ndarray]:
 def compare(a: DrumCase, b: DrumCase, time_a: float, time_b: float,
             n_raster: int = 200) -> list[Difference]:
     """L1 and L2 of every shared field (see the module docstring)."""
-    fa, fb = _fields(a, time_a), _fields(b, time_b)
+    return compare_fields(a, b, phase_fields(a, time_a), phase_fields(b, time_b), n_raster)
+
+
+def compare_fields(a: DrumCase, b: DrumCase, fa: dict[str, np.ndarray],
+                   fb: dict[str, np.ndarray], n_raster: int = 200) -> list[Difference]:
+    """L1 and L2 of fields ``fa`` of case ``a`` against ``fb`` of case ``b``.
+
+    The fields are cell values on each case's mesh, keyed as in
+    :func:`compare` (``alpha.<phase>``, ``x``): for example time averages.
+    """
     shared = [k for k in fa if k in fb]
     if not shared:
         raise CaseError(f"{a.path.name} and {b.path.name} share no solid phase"
@@ -167,7 +183,7 @@ def difference_map(a: DrumCase, b: DrumCase, time_a: float, time_b: float, path:
     """Map of alpha_a - alpha_b per shared phase (same mesh only)."""
     if not same_mesh(a, b):
         raise CaseError("difference maps need the same mesh (the L1/L2 use a raster)")
-    fa, fb = _fields(a, time_a), _fields(b, time_b)
+    fa, fb = phase_fields(a, time_a), phase_fields(b, time_b)
     shared = [k for k in fa if k in fb and k.startswith("alpha.")]
     fig, axes = plt.subplots(1, len(shared), figsize=(4.2 * len(shared) + 0.8, 4.4), squeeze=False)
     for ax, k in zip(axes[0], shared):

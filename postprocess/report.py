@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from postprocess.bed import SURFACE_THRESHOLD, BedError, BedSampler, solids_mass
-from postprocess.io import DrumCase
+from postprocess.io import CaseError, DrumCase
 from postprocess.maps import select_times, time_series_plot, volume_fraction_map
 
 FREEBOARD = 0.01
@@ -67,10 +67,16 @@ def measure(case: DrumCase, sampler: BedSampler, time: float) -> tuple[BedRow, o
     mesh = case.mesh
     alphas = {p: case.field(f"alpha.{p}", time) for p in case.solid_phases}
     solids = sum(alphas.values())
-    u_solid = sum(alphas[p][:, None] * case.field(f"U.{p}", time) for p in alphas)
+    try:
+        u_solid = sum(alphas[p][:, None] * case.field(f"U.{p}", time) for p in alphas)
+        u_air = case.field("U.air", time)
+    except CaseError:
+        # a thinned time keeps only the solids fractions (cases.storage):
+        # the measures of velocity are NaN there
+        u_solid = u_air = np.full((mesh.n_cells, 3), math.nan)
     u_solid = u_solid / np.maximum(solids, 1e-12)[:, None]
-    u_air = case.field("U.air", time)
     air_speed = np.linalg.norm(u_air, axis=1)
+    moving = bool(np.isfinite(air_speed).all())
     bed = solids >= SURFACE_THRESHOLD
     free = solids < FREEBOARD
     dilute = (solids > 1e-4) & (solids < DILUTE)
@@ -78,7 +84,7 @@ def measure(case: DrumCase, sampler: BedSampler, time: float) -> tuple[BedRow, o
     try:
         surface = sampler.surface(solids)
         angle, rms = surface.angle, surface.residual * 1e3
-        layer = sampler.active_layer(surface, u_solid, solids) * 1e3
+        layer = sampler.active_layer(surface, u_solid, solids) * 1e3 if moving else math.nan
     except BedError:
         surface, angle, rms, layer = None, math.nan, math.nan, math.nan
     row = BedRow(
@@ -132,7 +138,7 @@ def report(case_path: Path, map_every: float = 0.5, maps: bool = True,
     and the last time). Returns the rows.
     """
     case = DrumCase(case_path)
-    times = case.times()
+    times = case.times(complete_for=tuple(f"alpha.{p}" for p in case.solid_phases))
     if not times:
         raise BedError(f"{case.path}: no complete written time to post-process")
     sampler = BedSampler(case.mesh.centres, case.scene["drum_diameter"] / 2)

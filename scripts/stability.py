@@ -25,18 +25,16 @@ import argparse
 import io
 import json
 import math
-import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from cases.generate import generate
 from postprocess.tables import write_table
 from cases.run import run_case
 from cases.scene import load_scene
+from cases.variants import case_folder, prepare_case
 from postprocess.io import DrumCase
 
 #: name -> scene overrides; "scene" names the base scene (default
@@ -122,24 +120,8 @@ def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
     base = overrides.pop("scene", "monodisperse")
     scene = load_scene(base, end_time=sim_time,
                        write_interval=write_interval or sim_time / 3, **overrides)
-    case = workdir / "".join(ch if ch.isalnum() else "_" for ch in name)
-    if (case / "scene.json").exists() and (case / "0").is_dir():
-        # a case left by an earlier, stopped call: resume it (same scene)
-        from cases.generate import read_scene
-
-        if read_scene(case) != scene:
-            raise SystemExit(f"{case} holds another scene than hard case '{name}';"
-                             " remove it or use another --workdir")
-        mesh_from = None
-    else:
-        generate(scene, case)
-    if mesh_from is not None and json.loads((mesh_from / "scene.json").read_text())[
-            "derived"]["mesh_cells"] == json.loads((case / "scene.json").read_text())[
-            "derived"]["mesh_cells"]:
-        shutil.copytree(mesh_from / "constant" / "polyMesh", case / "constant" / "polyMesh")
-    # meshes if there is no mesh yet, then sets the initial bed
-    subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
-    rc = run_case(case, progress_every=600, out=io.StringIO())
+    case = prepare_case(scene, case_folder(workdir, name), mesh_from)
+    rc = run_case(case, end_time=sim_time, progress_every=600, out=io.StringIO())
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     row = {"case": name, "overrides": json.dumps(HARD_CASES[name]),
            "status": status["status"], "message": status["message"] if rc else "",

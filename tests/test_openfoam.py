@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import shutil
 
 import numpy as np
@@ -222,6 +223,16 @@ def test_sigterm_to_the_driver_stops_the_solver(coarse_case, tmp_path):
     # by a step, so the end is checked in the solver's own log)
     assert status["sim_time"] > stopped
     assert log.read_text().rstrip().endswith("End")
+    # the end, off the write grid, was written; running on, the writes come
+    # back to the grid (OpenFOAM alone would count them from the odd start)
+    assert max(written_times(case)) == pytest.approx(stopped + 0.01)
+    grid = float(json.loads((case / "scene.json").read_text())["write_interval"])
+    end = (math.floor((stopped + 0.01) / grid) + 2) * grid
+    assert run_case(case, end_time=end, progress_every=600) == 0
+    later = [t for t in written_times(case) if t > stopped + 0.011]
+    assert later and later[-1] == pytest.approx(end)
+    assert all(abs(t / grid - round(t / grid)) < 1e-6 for t in later), later
+    assert FoamFile(case / "system" / "controlDict")["writeInterval"] == pytest.approx(grid)
 
 
 def test_two_rank_run_matches_the_serial_run(coarse_case, tmp_path):

@@ -75,3 +75,53 @@ def test_an_incompletely_written_time_is_set_aside(tmp_path):
     assert [m.name for m in moved] == ["3.incomplete"]
     assert written_times(case) == [0.0, 1.0, 2.0]
     assert set_aside_incomplete(case) == []
+
+
+def test_resumed_stretches_keep_writes_on_the_grid(tmp_path):
+    import pytest
+
+    from cases.run import _aligned_stretches
+
+    (tmp_path / "system").mkdir()
+    (tmp_path / "system" / "controlDict").write_text(
+        "FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }\n"
+        "writeControl adjustableRunTime;\nwriteInterval 0.02;\n")
+
+    def stretches(start, end):
+        return [(pytest.approx(t), None if dt is None else pytest.approx(dt))
+                for t, dt in _aligned_stretches(tmp_path, start, end, 0.02)]
+
+    assert _aligned_stretches(tmp_path, 0.0, 0.06, 0.02) == [(0.06, None)]
+    assert _aligned_stretches(tmp_path, 0.04, 0.1, 0.02) == [(0.1, None)]
+    # a time written on a stop signal: first back to the grid
+    assert stretches(0.048, 0.1) == [(0.06, 0.012), (0.1, None)]
+    # an end off the grid gets its own last stretch, so it is written
+    assert stretches(0.013, 0.105) == [(0.02, 0.007), (0.1, None), (0.105, 0.005)]
+    assert stretches(0.048, 0.06) == [(0.06, 0.012)]
+    assert stretches(0.0, 0.01) == [(0.01, 0.01)]
+    (tmp_path / "system" / "controlDict").write_text(
+        "FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }\n"
+        "writeControl timeStep;\nwriteInterval 20;\n")
+    assert _aligned_stretches(tmp_path, 0.048, 0.1, 0.02) == [(0.1, None)]
+
+
+def test_a_kept_variant_case_is_resumed_not_regenerated(tmp_path):
+    import pytest
+
+    from cases.generate import generate
+    from cases.scene import load_scene
+    from cases.variants import case_folder, prepare_case
+
+    scene = load_scene("size", cells=1400, end_time=1.0)
+    case = case_folder(tmp_path, "maxCo 2, upwind (a)")
+    assert case.name == "maxCo_2__upwind__a_"
+    generate(scene, case)
+    (case / "0").mkdir(exist_ok=True)
+    (case / "0" / "marker").write_text("kept")
+    # a longer run of the same scene: kept as it is
+    assert prepare_case(load_scene("size", cells=1400, end_time=5.0), case) == case
+    assert (case / "0" / "marker").read_text() == "kept"
+    # another scene: refused, nothing overwritten
+    with pytest.raises(SystemExit, match="another scene"):
+        prepare_case(load_scene("size", cells=1400, end_time=1.0, max_co=2.0), case)
+    assert (case / "0" / "marker").exists()

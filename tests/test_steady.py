@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import shutil
 
 import pytest
@@ -59,6 +60,17 @@ def test_not_before_min_revolutions(tmp_path, coarse_case):
     assert run_to_steady(case, tol=1.0, out=io.StringIO()) == 0
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     assert status["stopped_because"] == "steady" and status["sim_time"] == pytest.approx(2.0)
+    # the first revolution's times were thinned to their solids fractions,
+    # but for the whole one at its end; the report still reads every time
+    assert sorted(p.name for p in (case / "0.5").iterdir()) == [
+        "alpha.air", "alpha.large", "alpha.small"]
+    assert (case / "1" / "U.small").exists() and (case / "1.75" / "U.small").exists()
+    from postprocess.report import report
+
+    rows = {r.time: r for r in report(case, maps=False)}
+    assert len(rows) == 9
+    assert math.isnan(rows[0.5].air_max) and math.isfinite(rows[0.5].angle_deg)
+    assert math.isfinite(rows[1.75].air_max)
 
 
 def test_needs_two_solids():

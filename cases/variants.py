@@ -1,0 +1,63 @@
+"""Cases that are variants of a scene: prepared once, resumed when asked again.
+
+The benchmark and study scripts (``scripts/stability.py``,
+``scripts/speed_error.py``) run many variants of a scene in a work folder
+that may outlive one call: a call stopped half-way (a signal, the end of a
+session) is run again and must pick up each case where it stopped, not
+regenerate it. :func:`prepare_case` does that, and shares a mesh between
+variants of the same cell count instead of meshing each one.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from dataclasses import replace
+from pathlib import Path
+
+from cases.generate import generate, read_scene
+from cases.scene import Scene
+
+
+def case_folder(workdir: Path, name: str) -> Path:
+    """A plain folder name for a variant called ``name``."""
+    return workdir / "".join(ch if ch.isalnum() else "_" for ch in name)
+
+
+def _mesh_cells(case: Path) -> int:
+    return int(json.loads((case / "scene.json").read_text())["derived"]["mesh_cells"])
+
+
+def prepare_case(scene: Scene, case: Path, mesh_from: Path | None = None,
+                 may_differ: tuple[str, ...] = ("end_time",)) -> Path:
+    """Generate, mesh and initialise ``case`` for ``scene``, or keep it to resume.
+
+    Parameters
+    ----------
+    scene : Scene
+        The variant's parameters.
+    case : Path
+        Its folder. A folder already generated for the same scene is kept as
+        it is (its written times are resumed by :func:`cases.run.run_case`);
+        one generated for another scene is an error, never overwritten.
+        Parameters named in ``may_differ`` do not count (the end time: a
+        kept case may be run further; pass the end to ``run_case``).
+    mesh_from : Path, optional
+        A meshed case whose mesh is copied when it has the same cell count
+        (the initial fields are still set for this case).
+    """
+    if (case / "scene.json").exists() and (case / "0").is_dir():
+        kept = read_scene(case)
+        if replace(kept, **{k: getattr(scene, k) for k in may_differ}) != scene:
+            raise SystemExit(f"{case} holds another scene than '{scene.name}' asks for;"
+                             " remove it or use another work folder")
+        return case
+    generate(scene, case)
+    if (mesh_from is not None and (mesh_from / "constant" / "polyMesh" / "owner").exists()
+            and _mesh_cells(mesh_from) == _mesh_cells(case)):
+        shutil.copytree(mesh_from / "constant" / "polyMesh", case / "constant" / "polyMesh",
+                        dirs_exist_ok=True)
+    # meshes if there is no mesh yet, then sets the initial bed
+    subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
+    return case

@@ -1,0 +1,334 @@
+#!/usr/bin/env python3
+"""Speed against error: variants of the size scene measured against a reference.
+
+Every variant is the ``size`` scene (175 and 1000 um at 1760 kg/m3, 15 %
+fill, 2 rpm, from a well-mixed bed at rest) with a few settings changed
+(``VARIANTS``): mesh, time step, pressure-velocity loop, model level,
+discretisation. Each runs ``--horizon`` simulated seconds and is compared
+with the reference run (``REFERENCE``: the 5456-cell mesh at maxCo 0.25) at
+the same times:
+
+- ``lacey_error``: |Lacey - Lacey_ref| at the horizon;
+- ``centroid_error_mm``: distance between the small phase's centroids at the
+  horizon;
+- ``map_l1_rel``: L1 of each solid's alpha map against the reference's, on
+  a common raster when the meshes differ, divided by the reference's mean
+  alpha over the drum (the largest over the two solids), for the maps
+  averaged over the measuring window (``--window-start`` to the horizon) and,
+  as ``snapshot_map_l1_rel``, for the maps at the horizon alone;
+- ``angle_error_deg`` and ``active_layer_error_mm``: the difference of the
+  window means of the dynamic angle of repose and the active-layer thickness.
+
+Why window means: the bed does not roll steadily but avalanches (its angle
+swings by about 6 degrees within a second), so a single snapshot compares
+avalanche phases as much as settings; the reference's own snapshot-to-
+snapshot difference is printed as the noise floor.
+
+Costs: wall seconds per simulated revolution (one core per variant, two
+variants at a time on a two-core machine), steps, mean time step and the
+solver's peak resident memory. Health as in ``scripts/stability.py``.
+
+A variant is ``within_tolerance`` when ``lacey_error <= 0.02`` and
+``map_l1_rel <= 0.05``. Writes the table (CSV), after every finished
+variant, and the speed-against-error plot (PNG, Pareto front marked).
+Cases live in ``--workdir`` and resume when the script is run again.
+
+Usage::
+
+    python scripts/speed_error.py [--workdir run/speed_error] [--jobs 2]
+        [--only NAME ...] [--horizon 10] [-o docs/results/speed_error.csv]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import multiprocessing
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from cases.run import run_case
+from cases.scene import load_scene
+from cases.variants import case_folder, prepare_case
+from postprocess.tables import write_table
+
+SCENE = "size"
+REFERENCE = "reference: maxCo 0.25"
+_CO2 = {"max_co": 2.0, "max_delta_t": 1e-2}
+#: name -> overrides of the size scene. Longest runs first (two run at a
+#: time); the 22000-cell run last, it is the one to leave out when short
+#: of time (``--only``).
+VARIANTS: dict[str, dict] = {
+    REFERENCE: {"max_co": 0.25},
+    "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
+    "maxCo 0.5": {"max_co": 0.5},
+    "maxCo 1": {"max_co": 1.0},
+    "maxCo 2": _CO2,
+    "maxCo 3": {"max_co": 3.0, "max_delta_t": 2e-2},
+    "maxCo 2, momentum predictor": {**_CO2, "momentum_predictor": True},
+    "maxCo 2, equilibrium Theta": {**_CO2, "equilibrium": True},
+    "maxCo 2, no solid-solid drag": {**_CO2, "solid_solid_drag": False},
+    "maxCo 2, upwind": {**_CO2, "alpha_scheme": "upwind", "u_scheme": "upwind",
+                        "theta_scheme": "upwind"},
+    "maxCo 2, 1 outer corrector": {**_CO2, "n_outer_correctors": 1},
+    "maxCo 2, alphaMinFriction 0.5": {**_CO2, "alpha_min_friction": 0.5},
+    "1400 cells, maxCo 1": {"cells": 1400, "max_co": 1.0},
+    "1400 cells, maxCo 2": {"cells": 1400, **_CO2},
+    "22000 cells, maxCo 2": {"cells": 22000, **_CO2},
+}
+STUDY = "fixed dt 1e-3 (study)"
+LACEY_TOL = 0.02
+MAP_TOL = 0.05
+
+
+def variant_scene(name: str, horizon: float, write_interval: float):
+    """The scene of variant ``name``."""
+    return load_scene(SCENE, end_time=horizon, write_interval=write_interval,
+                      stop_when_steady=False, **VARIANTS[name])
+
+
+def _run(args: tuple[str, str, float]) -> tuple[str, int]:
+    """Run one prepared variant (in a pool worker); progress to its log.drum-case."""
+    name, case, horizon = args
+    with open(Path(case) / "log.drum-case", "a") as out:
+        return name, run_case(Path(case), end_time=horizon, progress_every=120, out=out)
+
+
+# ----------------------------------------------------------------- measures
+def measure(case: Path, window_start: float) -> dict:
+    """Costs, health and the compared quantities of one run variant."""
+    from postprocess.bed import BedSampler
+    from postprocess.io import DrumCase
+    from postprocess.mixing import mixing_report
+    from postprocess.report import measure as bed_measure
+    from stability import check
+
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    c = DrumCase(case)
+    sim, steps = status["sim_seconds_total"], status.get("steps_total", status["steps"])
+    row = {
+        "cells": c.mesh.n_cells, "status": status["status"],
+        "sim_time_s": status["sim_time"],
+        "wall_s_per_rev": status["wall_seconds_total"] / sim * c.period if sim else math.nan,
+        "steps": steps, "mean_dt_s": sim / steps if steps else math.nan,
+        "peak_memory_mb": status.get("peak_memory_mb", math.nan),
+    }
+    health = check(case)
+    row.update({k: health[k] for k in ("nan", "max_solids", "mass_drift", "theta_max")})
+    times = c.times()
+    window = [t for t in times if t >= window_start - 1e-9]
+    sampler = BedSampler(c.mesh.centres, c.scene["drum_diameter"] / 2)
+    beds = [bed_measure(c, sampler, t)[0] for t in window]
+    angles = np.array([b.angle_deg for b in beds])
+    layers = np.array([b.active_layer_mm for b in beds])
+    n_angles = int(np.isfinite(angles).sum())
+    mixing_report(case)
+    indices = list(csv.DictReader(open(case / "postProcessing" / "indices.csv")))
+    last = indices[-1]
+    row.update({
+        "horizon_s": float(last["time"]), "window": window,
+        "lacey": float(last["lacey"]),
+        "centroid_small_mm": [1e3 * float(last["x_small"]), 1e3 * float(last["y_small"])],
+        "angle_deg": float(np.nanmean(angles)) if n_angles else math.nan,
+        "angle_se_deg": float(np.nanstd(angles) / math.sqrt(n_angles)) if n_angles > 1
+        else math.nan,
+        # NaN at times between avalanches, when no layer flows (see README)
+        "active_layer_mm": float(np.nanmean(layers)) if np.isfinite(layers).any()
+        else math.nan,
+    })
+    return row
+
+
+def map_error(case, ref, times, ref_times) -> float:
+    """Largest relative L1 of a solid's alpha map against the reference's."""
+    from postprocess.compare import compare_fields, phase_fields
+
+    fa, fb = phase_fields(case, times), phase_fields(ref, ref_times)
+    worst = 0.0
+    for d in compare_fields(case, ref, fa, fb):
+        if d.field.startswith("alpha."):
+            mean_ref = float(np.sum(fb[d.field] * ref.mesh.areas) / np.sum(ref.mesh.areas))
+            worst = max(worst, d.l1 / mean_ref)
+    return worst
+
+
+def errors(case: Path, row: dict, ref_case: Path, ref: dict) -> dict:
+    """The errors of a measured variant against the measured reference."""
+    from postprocess.io import DrumCase
+
+    c, r = DrumCase(case), DrumCase(ref_case)
+    if abs(row["horizon_s"] - ref["horizon_s"]) > 1e-6:
+        nan = math.nan
+        return {"lacey_error": nan, "centroid_error_mm": nan, "map_l1_rel": nan,
+                "snapshot_map_l1_rel": nan, "angle_error_deg": nan,
+                "active_layer_error_mm": nan}
+    shared = [t for t in row["window"] if any(abs(t - s) < 1e-6 for s in ref["window"])]
+    return {
+        "lacey_error": abs(row["lacey"] - ref["lacey"]),
+        "centroid_error_mm": math.dist(row["centroid_small_mm"], ref["centroid_small_mm"]),
+        "map_l1_rel": map_error(c, r, shared, shared),
+        "snapshot_map_l1_rel": map_error(c, r, row["horizon_s"], ref["horizon_s"]),
+        "angle_error_deg": abs(row["angle_deg"] - ref["angle_deg"]),
+        "active_layer_error_mm": abs(row["active_layer_mm"] - ref["active_layer_mm"]),
+    }
+
+
+def snapshot_noise(ref_case: Path, ref: dict, lag: float = 1.0) -> float:
+    """The reference's map L1 between its horizon and ``lag`` seconds before."""
+    from postprocess.io import DrumCase
+
+    r = DrumCase(ref_case)
+    earlier = min(ref["window"], key=lambda t: abs(t - (ref["horizon_s"] - lag)))
+    return map_error(r, r, ref["horizon_s"], earlier)
+
+
+# ----------------------------------------------------------------- table and plot
+def pareto(rows: list[dict], x: str = "wall_s_per_rev", y: str = "map_l1_rel") -> set[str]:
+    """Variants no other variant beats in both cost and error."""
+    ok = [r for r in rows if math.isfinite(r.get(y, math.nan)) and math.isfinite(r[x])]
+    return {r["variant"] for r in ok
+            if not any(o[x] <= r[x] and o[y] <= r[y] and (o[x] < r[x] or o[y] < r[y])
+                       for o in ok)}
+
+
+def plot(rows: list[dict], path: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    front = pareto(rows)
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.5))
+    for ax, key, label, tol in ((axes[0], "map_l1_rel", "alpha map L1 / mean alpha (window mean)",
+                                 MAP_TOL),
+                                (axes[1], "angle_error_deg", "angle of repose error [deg]", None)):
+        pts = [r for r in rows if math.isfinite(r.get(key, math.nan)) and r["variant"] != REFERENCE]
+        for r in pts:
+            on_front = r["variant"] in front and key == "map_l1_rel"
+            ax.plot(r["wall_s_per_rev"], r[key], "o", color="C3" if on_front else "C0")
+            ax.annotate(r["variant"], (r["wall_s_per_rev"], r[key]), fontsize=7,
+                        xytext=(3, 3), textcoords="offset points")
+        if key == "map_l1_rel":
+            line = sorted((r for r in pts if r["variant"] in front), key=lambda r: r["wall_s_per_rev"])
+            ax.plot([r["wall_s_per_rev"] for r in line], [r[key] for r in line], "-", color="C3",
+                    label="Pareto front")
+        ref = next((r for r in rows if r["variant"] == REFERENCE), None)
+        if ref is not None:
+            ax.axvline(ref["wall_s_per_rev"], color="grey", ls=":", label="reference cost")
+        if tol is not None:
+            ax.axhline(tol, color="k", ls="--", label=f"tolerance {tol:g}")
+        if pts:
+            ax.set_xscale("log")
+        ax.set_xlabel("wall seconds per simulated revolution (one core)")
+        ax.set_ylabel(label)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.suptitle("size scene: speed against error (reference: "
+                 f"{REFERENCE.split(': ')[1]}, 5456 cells)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def table(names: list[str], cases: dict[str, Path], window_start: float) -> list[dict]:
+    """One row per finished variant (measures cached in each case)."""
+    measured = {}
+    for name in names:
+        case = cases[name]
+        cache = case / "postProcessing" / "speed_error.json"
+        status = case / "postProcessing" / "run_status.json"
+        if not status.exists() or json.loads(status.read_text())["status"] == "running":
+            continue
+        if not cache.exists() or cache.stat().st_mtime < status.stat().st_mtime:
+            try:
+                m = measure(case, window_start)
+            except (ValueError, RuntimeError, OSError) as err:  # e.g. diverged before a write
+                m = {"status": json.loads(status.read_text())["status"], "error": str(err),
+                     "wall_s_per_rev": math.nan}
+            cache.write_text(json.dumps(m, indent=1) + "\n")
+        measured[name] = json.loads(cache.read_text())
+    ref = measured.get(REFERENCE)
+    study = measured.get(STUDY)
+    rows = []
+    for name, m in measured.items():
+        row = {"variant": name, "overrides": json.dumps(VARIANTS[name]),
+               **{k: v for k, v in m.items() if k not in ("window", "centroid_small_mm")}}
+        if (ref is not None and m["status"] == "finished" and ref["status"] == "finished"
+                and "error" not in m and "error" not in ref):
+            row.update(errors(cases[name], m, cases[REFERENCE], ref))
+            row["within_tolerance"] = (row["lacey_error"] <= LACEY_TOL
+                                       and row["map_l1_rel"] <= MAP_TOL)
+        if study is not None and "error" not in m:
+            row["speed_up_vs_study"] = study["wall_s_per_rev"] / m["wall_s_per_rev"]
+        rows.append(row)
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--workdir", type=Path, default=Path("run/speed_error"))
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--only", nargs="*", help="variant names (the reference is always run)")
+    parser.add_argument("--horizon", type=float, default=10.0, help="simulated seconds")
+    parser.add_argument("--window-start", type=float, default=4.0,
+                        help="start of the averaging window [s]")
+    parser.add_argument("--write-interval", type=float, default=0.25)
+    parser.add_argument("-o", "--output", type=Path, default=Path("docs/results/speed_error.csv"))
+    parser.add_argument("--report-only", action="store_true",
+                        help="tabulate what has run, run nothing")
+    args = parser.parse_args(argv)
+    unknown = [n for n in args.only or [] if n not in VARIANTS]
+    if unknown:
+        parser.error(f"unknown variant {unknown[0]!r}; known: {', '.join(VARIANTS)}")
+    names = [n for n in VARIANTS if not args.only or n in args.only or n == REFERENCE]
+    args.workdir.mkdir(parents=True, exist_ok=True)
+    cases = {n: case_folder(args.workdir, n) for n in names}
+
+    def report() -> None:
+        rows = table(names, cases, args.window_start)
+        if not rows:
+            return
+        write_table(args.output, rows)
+        plot(rows, args.output.with_suffix(".png"))
+        keys = ("variant", "cells", "status", "wall_s_per_rev", "lacey_error", "map_l1_rel",
+                "snapshot_map_l1_rel", "angle_error_deg", "within_tolerance")
+        print(" | ".join(keys))
+        for r in rows:
+            print(" | ".join(f"{r.get(k, ''):.3g}" if isinstance(r.get(k), float)
+                             else str(r.get(k, "")) for k in keys), flush=True)
+        ref = next((r for r in rows if r["variant"] == REFERENCE), None)
+        if ref is not None and ref["status"] == "finished":
+            ref_m = json.loads((cases[REFERENCE] / "postProcessing" / "speed_error.json")
+                               .read_text())
+            print(f"reference snapshot noise (map L1 of its horizon against 1 s earlier):"
+                  f" {snapshot_noise(cases[REFERENCE], ref_m):.3f};"
+                  f" its window-mean angle {ref_m['angle_deg']:.1f} +- {ref_m['angle_se_deg']:.1f}"
+                  " deg (standard error)")
+
+    if args.report_only:
+        report()
+        return 0
+    meshed: dict[int, Path] = {}
+    for name in names:      # mesh and initialise here, run in the pool
+        scene = variant_scene(name, args.horizon, args.write_interval)
+        prepare_case(scene, cases[name], meshed.get(scene.cells))
+        meshed.setdefault(scene.cells, cases[name])
+    failed = []
+    with multiprocessing.Pool(args.jobs, maxtasksperchild=1) as pool:
+        for name, rc in pool.imap_unordered(_run, [(n, str(cases[n]), args.horizon) for n in names]):
+            print(f"{name}: {'finished' if rc == 0 else 'FAILED'} (log: {cases[name]})",
+                  flush=True)
+            if rc:
+                failed.append(name)
+            report()
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,55 @@
+"""The speed-against-error study (scripts/speed_error.py) on tiny variants."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import pytest
+
+import speed_error
+from conftest import requires_openfoam
+
+
+def test_pareto_front_keeps_only_undominated_variants():
+    rows = [
+        {"variant": "cheap, bad", "wall_s_per_rev": 10.0, "map_l1_rel": 0.5},
+        {"variant": "dear, good", "wall_s_per_rev": 100.0, "map_l1_rel": 0.01},
+        {"variant": "dominated", "wall_s_per_rev": 120.0, "map_l1_rel": 0.2},
+        {"variant": "middle", "wall_s_per_rev": 40.0, "map_l1_rel": 0.1},
+        {"variant": "not measured", "wall_s_per_rev": 5.0, "map_l1_rel": math.nan},
+    ]
+    assert speed_error.pareto(rows) == {"cheap, bad", "dear, good", "middle"}
+
+
+@requires_openfoam
+@pytest.mark.openfoam
+def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypatch):
+    """Reference and a cheaper variant on the coarse mesh, plus one that fails."""
+    coarse = {"cells": 1400}
+    monkeypatch.setattr(speed_error, "VARIANTS", {
+        speed_error.REFERENCE: {**coarse, "max_co": 0.25},
+        "maxCo 2": {**coarse, "max_co": 2.0, "max_delta_t": 1e-2},
+        "unknown scheme": {**coarse, "alpha_scheme": "noSuchScheme"},
+    })
+    monkeypatch.setattr(speed_error, "STUDY", "maxCo 2")
+    out = tmp_path / "table.csv"
+    argv = ["--workdir", str(tmp_path / "work"), "--horizon", "0.06", "--window-start",
+            "0.02", "--write-interval", "0.02", "-o", str(out)]
+    assert speed_error.main(argv) == 1          # one variant failed
+    rows = {r["variant"]: r for r in csv.DictReader(open(out))}
+    assert set(rows) == {speed_error.REFERENCE, "maxCo 2", "unknown scheme"}
+    ref, cheap, broken = rows[speed_error.REFERENCE], rows["maxCo 2"], rows["unknown scheme"]
+    assert ref["status"] == cheap["status"] == "finished"
+    assert float(ref["map_l1_rel"]) == 0.0 and float(ref["lacey_error"]) == 0.0
+    # the cheaper run differs from the reference, by a finite amount
+    assert 0.0 < float(cheap["map_l1_rel"]) < 1.0
+    assert math.isfinite(float(cheap["angle_error_deg"]))
+    assert float(cheap["wall_s_per_rev"]) > 0 and float(cheap["speed_up_vs_study"]) == 1.0
+    assert broken["status"] in ("diverged", "failed") and broken["map_l1_rel"] == ""
+    assert out.with_suffix(".png").stat().st_size > 0
+    # run again: nothing is re-run, the table is the same
+    before = (tmp_path / "work" / "maxCo_2" / "postProcessing" / "run_status.json").read_text()
+    speed_error.main(argv)
+    after = (tmp_path / "work" / "maxCo_2" / "postProcessing" / "run_status.json").read_text()
+    assert before == after
