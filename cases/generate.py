@@ -13,6 +13,7 @@ Command line (``drum-case``)::
 
     drum-case generate SCENE [-o DIR] [--set key=value ...] [--force]
     drum-case run CASE [--no-resume] [--end-time T] [--until-steady [--keep-all-times]]
+    drum-case thin CASE [--whole-every S] [--recent S]
     drum-case list
     drum-case sweep SPEC.toml [--dry-run] [--slurm] [--retry-failed]
 """
@@ -289,6 +290,12 @@ def main(argv: list[str] | None = None) -> int:
                    help="two solids: stop once the Lacey index is steady (scene stop_when_steady)")
     r.add_argument("--keep-all-times", action="store_true",
                    help="with --until-steady: do not thin older times to their solids fractions")
+    th = sub.add_parser("thin", help="thin a case's older times to their solids fractions")
+    th.add_argument("case", type=Path)
+    th.add_argument("--whole-every", type=float,
+                    help="keep one whole time per this many seconds (default: a revolution)")
+    th.add_argument("--recent", type=float,
+                    help="keep the times of the last this many seconds whole (default: a revolution)")
     sub.add_parser("list", help="list the scenes of the table")
     sw = sub.add_parser("sweep", help="generate and run a parameter sweep from a TOML spec")
     sw.add_argument("spec", type=Path)
@@ -326,6 +333,14 @@ def main(argv: list[str] | None = None) -> int:
             table = run_sweep(sweep, slurm=args.slurm, retry_failed=args.retry_failed,
                               out=sys.stdout)
             print(f"results: {table}")
+        elif args.command == "thin":
+            from cases.storage import case_size_mb, thin_written_times
+
+            period = read_scene(args.case).period
+            done = thin_written_times(args.case, args.whole_every or period,
+                                      period if args.recent is None else args.recent)
+            print(f"{args.case}: {done.thinned} times thinned, {done.kept_whole} kept whole,"
+                  f" {done.freed_bytes / 1e6:.0f} MB freed; {case_size_mb(args.case):.0f} MB now")
         elif args.command == "list":
             for name, raw in load_table().items():
                 print(f"{name:16s} {raw.get('notes', '')}")

@@ -40,7 +40,7 @@ _FATAL = ("FOAM FATAL", "Negative initial temperature", "Foam::sigFpe::sigHandle
 #: A solver log larger than this is gzipped to log.<solver>.<k>.gz and a new
 #: one begun: OpenFOAM writes about 2.5 kB per step, 75 MB per revolution of
 #: the coarse drum, and compresses about tenfold.
-LOG_ROTATE_BYTES = 50 * 1024**2
+LOG_ROTATE_BYTES = 20 * 1024**2
 
 
 class RotatingLog:
