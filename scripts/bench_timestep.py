@@ -50,7 +50,7 @@ def bench(scene_name: str, cells: int, sim_time: float, workdir: Path,
     import subprocess
 
     rows = []
-    base = None
+    base, base_scene = None, None
     for name, overrides in variants.items():
         overrides = dict(overrides)
         this_scene = overrides.pop("scene", scene_name)

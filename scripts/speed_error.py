@@ -81,6 +81,8 @@ VARIANTS: dict[str, dict] = {
     "22000 cells, maxCo 2": {"cells": 22000, **_CO2},
 }
 STUDY = "fixed dt 1e-3 (study)"
+#: bump when measure() changes: cached measures of another version are redone
+MEASURE_VERSION = 2
 LACEY_TOL = 0.02
 MAP_TOL = 0.05
 
@@ -139,6 +141,9 @@ def measure(case: Path, window_start: float) -> dict:
         # NaN at times between avalanches, when no layer flows (see README)
         "active_layer_mm": float(np.nanmean(layers)) if np.isfinite(layers).any()
         else math.nan,
+        # the spurious air current over the bed (README, foundation issue)
+        "air_max_mps": float(np.mean([b.air_max for b in beds])),
+        "version": MEASURE_VERSION,
     })
     return row
 
@@ -245,12 +250,13 @@ def table(names: list[str], cases: dict[str, Path], window_start: float) -> list
         status = case / "postProcessing" / "run_status.json"
         if not status.exists() or json.loads(status.read_text())["status"] == "running":
             continue
-        if not cache.exists() or cache.stat().st_mtime < status.stat().st_mtime:
+        if (not cache.exists() or cache.stat().st_mtime < status.stat().st_mtime
+                or json.loads(cache.read_text()).get("version") != MEASURE_VERSION):
             try:
                 m = measure(case, window_start)
             except (ValueError, RuntimeError, OSError) as err:  # e.g. diverged before a write
                 m = {"status": json.loads(status.read_text())["status"], "error": str(err),
-                     "wall_s_per_rev": math.nan}
+                     "wall_s_per_rev": math.nan, "version": MEASURE_VERSION}
             cache.write_text(json.dumps(m, indent=1) + "\n")
         measured[name] = json.loads(cache.read_text())
     ref = measured.get(REFERENCE)

@@ -215,7 +215,6 @@ def test_three_phase_bed_settles_without_overpacking(tmp_path):
 
     times = _times(case)
     assert float(times[-1].name) == pytest.approx(1.0)
-    volume = None
     initial = _solids(times[0])
     for t in times:
         a = _solids(t)

@@ -3,7 +3,6 @@ and a short coarse run stays bounded."""
 
 from __future__ import annotations
 
-import math
 import shutil
 
 import numpy as np

@@ -44,3 +44,18 @@ def test_refuses_a_running_case(tmp_path):
     with pytest.raises(RuntimeError, match="running"):
         thin_written_times(tmp_path, whole_every=1.0, recent=0.0)
     assert (tmp_path / "1" / "U.small").exists()
+
+
+def test_drum_case_thin_command(tmp_path, capsys):
+    from cases.generate import generate, main
+    from cases.scene import load_scene
+
+    case = generate(load_scene("size", cells=1400, rpm=60.0), tmp_path / "case")  # 1 s period
+    _times_without_zero = ["0.5", "1", "1.5", "2", "2.5", "3"]
+    for name in _times_without_zero:
+        (case / name).mkdir()
+        for field in ("alpha.small", "U.small"):
+            (case / name / field).write_text("x")
+    assert main(["thin", str(case), "--recent", "0"]) == 0
+    assert "2 times thinned" in capsys.readouterr().out       # 0.5 and 1.5
+    assert not (case / "0.5" / "U.small").exists() and (case / "1" / "U.small").exists()
