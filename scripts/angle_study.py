@@ -10,7 +10,7 @@ friction defaults; rerun it to check them.
 Usage::
 
     python scripts/angle_study.py [--sim-time 20] [--cells 1400] [--only NAME ...]
-        [-o docs/results/angle_study.csv]
+        [-o docs/results/angle_study.csv] [--workdir run/angle_study]
 """
 
 from __future__ import annotations
@@ -18,18 +18,16 @@ from __future__ import annotations
 import argparse
 import io
 import json
-import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from cases.generate import generate
 from postprocess.tables import write_table
 from cases.run import run_case
 from cases.scene import load_scene
+from cases.variants import case_folder, prepare_case
 from postprocess.report import report
 
 #: name -> scene overrides (on top of the scene table's values)
@@ -42,6 +40,8 @@ VARIANTS: dict[str, dict] = {
     "restitution 0.8": {"restitution": 0.8},
     "equilibrium Theta": {"equilibrium": True},
     "maxCo 0.5": {"max_co": 0.5},
+    "friction from 0.2": {"alpha_min_friction": 0.2},
+    "friction from 0.25, p 3": {"alpha_min_friction": 0.25, "friction_p": 3.0},
 }
 
 
@@ -49,14 +49,8 @@ def run_variant(name: str, overrides: dict, scene_name: str, cells: int, sim_tim
                 workdir: Path, mesh_from: Path | None) -> tuple[dict, Path]:
     scene = load_scene(scene_name, cells=cells, end_time=sim_time, write_interval=0.5,
                        **overrides)
-    case = workdir / "".join(ch if ch.isalnum() else "_" for ch in name)
-    generate(scene, case)
-    if mesh_from is None:
-        subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
-    else:
-        shutil.copytree(mesh_from / "constant" / "polyMesh", case / "constant" / "polyMesh")
-        shutil.copytree(mesh_from / "0", case / "0")
-    rc = run_case(case, progress_every=120, out=io.StringIO())
+    case = prepare_case(scene, case_folder(workdir, name), mesh_from)
+    rc = run_case(case, end_time=sim_time, progress_every=120, out=io.StringIO())
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     rows = report(case, maps=False)
     t = np.array([r.time for r in rows])
@@ -68,6 +62,8 @@ def run_variant(name: str, overrides: dict, scene_name: str, cells: int, sim_tim
         else f"{status['status']}: {status['message']}", "sim_time_s": float(t[-1]),
         "angle_mean_deg": float(np.nanmean(angle)), "angle_std_deg": float(np.nanstd(angle)),
         "angle_min_deg": float(np.nanmin(angle)), "angle_max_deg": float(np.nanmax(angle)),
+        # the foundation issue's criterion: within +-2 deg of the mean
+        "angle_max_deviation_deg": float(np.nanmax(np.abs(angle - np.nanmean(angle)))),
         "air_max_mps": float(np.mean([r.air_max for r, k in zip(rows, late) if k])),
         "mass_drift": float(sum(rows[-1].masses.values()) / m0 - 1),
         "wall_s_per_rev": status["wall_seconds_total"] / status["sim_seconds_total"] * scene.period,
@@ -82,14 +78,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sim-time", type=float, default=20.0)
     parser.add_argument("--only", nargs="*", help="variant names to run (default: all)")
     parser.add_argument("-o", "--output", type=Path)
+    parser.add_argument("--workdir", type=Path,
+                        help="keep the cases here (default: a temporary folder); a stopped"
+                             " call then resumes them")
     args = parser.parse_args(argv)
     variants = {k: v for k, v in VARIANTS.items() if not args.only or k in args.only}
     rows = []
     with tempfile.TemporaryDirectory(prefix="angle_") as tmp:
+        workdir = args.workdir or Path(tmp)
+        workdir.mkdir(parents=True, exist_ok=True)
         first = None
         for name, overrides in variants.items():
             row, case = run_variant(name, overrides, args.scene, args.cells, args.sim_time,
-                                    Path(tmp), first)
+                                    workdir, first)
             first = first or case
             rows.append(row)
             print(" | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row.values()),
