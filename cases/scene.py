@@ -45,6 +45,8 @@ FILL_DEFINITIONS = ("height", "volume")
 #: alpha_initial over its share of the bed's area.
 INITIAL_STATES = ("mixed", "layered")
 AIR_EQUATIONS_OF_STATE = ("adiabaticPerfectFluid", "perfectGas")
+#: the density p_rgh is taken with: the mixture's, or the air phase's
+BUOYANCY_REFERENCES = ("mixture", "air")
 #: Cells across the bed depth below which the bed is not resolved.
 MIN_CELLS_ACROSS_BED = 4
 
@@ -136,6 +138,10 @@ class Scene:
     momentum_predictor: bool = False
     face_momentum: bool = False
     partial_elimination: bool = False
+    #: density of p_rgh = p - rho g h: "mixture" (OpenFOAM's) or "air" (the
+    #: solvers' buoyancyReference patch, scripts/patches): the air's
+    #: removes the spurious air current over the bed (README, Results)
+    buoyancy_reference: str = "mixture"
     implicit_phase_pressure: bool = True
     alpha_scheme: str = "vanLeer"
     u_scheme: str = "limitedLinearV 1"
@@ -381,6 +387,9 @@ def validate(scene: Scene) -> None:
     if scene.air_equation_of_state not in AIR_EQUATIONS_OF_STATE:
         raise SceneError(f"parameter 'air_equation_of_state' must be one of"
                          f" {AIR_EQUATIONS_OF_STATE}, got {scene.air_equation_of_state!r}")
+    if scene.buoyancy_reference not in BUOYANCY_REFERENCES:
+        raise SceneError(f"parameter 'buoyancy_reference' must be one of {BUOYANCY_REFERENCES},"
+                         f" got {scene.buoyancy_reference!r}")
     if scene.write_format not in ("ascii", "binary"):
         raise SceneError(f"parameter 'write_format' must be ascii or binary, got"
                          f" {scene.write_format!r}")

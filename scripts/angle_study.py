@@ -42,6 +42,10 @@ VARIANTS: dict[str, dict] = {
     "maxCo 0.5": {"max_co": 0.5},
     "friction from 0.2": {"alpha_min_friction": 0.2},
     "friction from 0.25, p 3": {"alpha_min_friction": 0.25, "friction_p": 3.0},
+    # p_rgh with the air's density (the solvers' buoyancyReference patch)
+    "air-referenced p_rgh": {"buoyancy_reference": "air"},
+    "air-referenced p_rgh, friction from 0.25": {"buoyancy_reference": "air",
+                                                 "alpha_min_friction": 0.25},
 }
 
 

@@ -95,6 +95,31 @@ def test_empty_closed_drum_at_rest_stays_at_rest(coarse_case, tmp_path):
     assert np.abs(u).max() < 1e-3, f"U.air: max |U| = {np.abs(u).max()}"
 
 
+@pytest.mark.parametrize("scene_name, reference, limit", [
+    ("monodisperse", "mixture", None), ("monodisperse", "air", 0.5), ("size", "air", 0.5)])
+def test_bed_at_rest_drives_no_air_current_with_air_referenced_p_rgh(
+        scene_name, reference, limit, coarse_case, tmp_path):
+    """A packed bed at rest (the wall all but still), 0.1 s: the air over it.
+
+    With p_rgh taken with the mixture density the bed surface's steps on the
+    O-grid drive the air at more than 1 m/s within 0.1 s; taken with the
+    air's (the solvers' buoyancyReference patch) it stays below 0.5 m/s.
+    """
+    scene = load_scene(scene_name, cells=1400, rpm=0.001, end_time=0.1, write_interval=0.1,
+                       buoyancy_reference=reference)
+    case = generate(scene, tmp_path / "rest")
+    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+    run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+    assert run_case(case, progress_every=600) == 0
+    assert f"buoyancyReference {reference}" in (case / f"log.{scene.solver}").read_text()
+    c = DrumCase(case)
+    air = float(np.linalg.norm(c.field("U.air", 0.1), axis=1).max())
+    if limit is None:
+        assert air > 1.0, f"the mixture-referenced air current is gone: {air:.3f} m/s"
+    else:
+        assert air < limit, f"max |U.air| = {air:.3f} m/s"
+
+
 @pytest.fixture(scope="module")
 def short_run(coarse_case):
     """The coarse monodisperse case run for 0.3 s (written every 0.1 s)."""
