@@ -44,6 +44,7 @@ VARIANTS: dict[str, dict] = {
     "friction from 0.25, p 3": {"alpha_min_friction": 0.25, "friction_p": 3.0},
     # p_rgh with the air's density (the solvers' buoyancyReference patch)
     "air-referenced p_rgh": {"buoyancy_reference": "air"},
+    "mixture-referenced p_rgh": {"buoyancy_reference": "mixture"},
     "air-referenced p_rgh, friction from 0.25": {"buoyancy_reference": "air",
                                                  "alpha_min_friction": 0.25},
 }

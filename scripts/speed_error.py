@@ -58,7 +58,9 @@ from postprocess.tables import write_table
 
 SCENE = "size"
 REFERENCE = "reference: maxCo 0.25"
-_CO2 = {"max_co": 2.0, "max_delta_t": 1e-2}
+#: the scene's own time step (maxCo 1, maxDeltaT 5e-3): the base of the
+#: model and discretisation variants
+_BASE: dict = {}
 #: name -> overrides of the size scene. Longest runs first (two run at a
 #: time); the 22000-cell run last, it is the one to leave out when short
 #: of time (``--only``).
@@ -66,19 +68,20 @@ VARIANTS: dict[str, dict] = {
     REFERENCE: {"max_co": 0.25},
     "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
     "maxCo 0.5": {"max_co": 0.5},
-    "maxCo 1": {"max_co": 1.0},
-    "maxCo 2": _CO2,
-    "maxCo 3": {"max_co": 3.0, "max_delta_t": 2e-2},
-    "maxCo 2, momentum predictor": {**_CO2, "momentum_predictor": True},
-    "maxCo 2, equilibrium Theta": {**_CO2, "equilibrium": True},
-    "maxCo 2, no solid-solid drag": {**_CO2, "solid_solid_drag": False},
-    "maxCo 2, upwind": {**_CO2, "alpha_scheme": "upwind", "u_scheme": "upwind",
-                        "theta_scheme": "upwind"},
-    "maxCo 2, 1 outer corrector": {**_CO2, "n_outer_correctors": 1},
-    "maxCo 2, alphaMinFriction 0.5": {**_CO2, "alpha_min_friction": 0.5},
-    "1400 cells, maxCo 1": {"cells": 1400, "max_co": 1.0},
-    "1400 cells, maxCo 2": {"cells": 1400, **_CO2},
-    "22000 cells, maxCo 2": {"cells": 22000, **_CO2},
+    "maxCo 1 (scene)": _BASE,
+    "maxCo 1, maxDeltaT 1e-2": {"max_delta_t": 1e-2},
+    "maxCo 2, maxDeltaT 2e-2": {"max_co": 2.0, "max_delta_t": 2e-2},
+    "mixture-referenced p_rgh": {**_BASE, "buoyancy_reference": "mixture"},
+    "momentum predictor": {**_BASE, "momentum_predictor": True},
+    "equilibrium Theta": {**_BASE, "equilibrium": True},
+    "no solid-solid drag": {**_BASE, "solid_solid_drag": False},
+    "upwind": {**_BASE, "alpha_scheme": "upwind", "u_scheme": "upwind",
+               "theta_scheme": "upwind"},
+    "1 outer corrector": {**_BASE, "n_outer_correctors": 1},
+    "alphaMinFriction 0.5": {**_BASE, "alpha_min_friction": 0.5},
+    "1400 cells": {**_BASE, "cells": 1400},
+    "1400 cells, maxCo 2, maxDeltaT 2e-2": {"cells": 1400, "max_co": 2.0, "max_delta_t": 2e-2},
+    "22000 cells": {**_BASE, "cells": 22000},
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: bump when measure() changes: cached measures of another version are redone

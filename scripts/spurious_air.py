@@ -14,7 +14,10 @@ speed and the mean solids fraction ("dust") in the freeboard every 0.05 s:
    flat bed surface cuts its orthogonal cells into steps;
 5. O-grid variants that leave the cause in place: ``faceMomentum``, no
    implicit phase pressure, a frictional-pressure coefficient 10 times
-   smaller.
+   smaller;
+6. ``o-grid, air-referenced p_rgh``: the fix, p_rgh = p - rho g h taken
+   with the air's density instead of the mixture's (the solvers'
+   ``buoyancyReference`` patch, scene parameter ``buoyancy_reference``).
 
 Usage::
 
@@ -86,7 +89,9 @@ def main(argv: list[str] | None = None) -> int:
               "cartesian": ({}, True, 0.0), "cartesian, tilted 25 deg": ({}, True, 25.0),
               "o-grid, faceMomentum": ({"face_momentum": True}, False, 0.0),
               "o-grid, explicit phase p": ({"implicit_phase_pressure": False}, False, 0.0),
-              "o-grid, Fr / 10": ({"friction_fr": 0.005}, False, 0.0)}
+              "o-grid, Fr / 10": ({"friction_fr": 0.005}, False, 0.0),
+              # the fix: p_rgh with the air's density (buoyancyReference patch)
+              "o-grid, air-referenced p_rgh": ({"buoyancy_reference": "air"}, False, 0.0)}
     rows = []
     with tempfile.TemporaryDirectory(prefix="air_") as tmp:
         for name, (overrides, cartesian, tilt) in setups.items():
