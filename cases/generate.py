@@ -271,6 +271,28 @@ def parse_overrides(pairs: list[str]) -> dict[str, Any]:
     return out
 
 
+def table_differences(scene: Scene, may_differ: tuple[str, ...] = ("end_time",)) -> list[str]:
+    """How a case's scene differs from the scene table's of the same name.
+
+    A case keeps the values it was generated with; after the table changes
+    (a new default, say) the user should know that the case runs with its
+    old ones. Empty when the table has no such scene or they agree.
+    """
+    try:
+        current = load_scene(scene.name)
+    except SceneError:
+        return []
+    keys = [k for k in scene.__dataclass_fields__
+            if k not in may_differ and getattr(scene, k) != getattr(current, k)]
+    if not keys:
+        return []
+    diffs = ", ".join(f"{k} (case {getattr(scene, k)!r}, table {getattr(current, k)!r})"
+                      for k in keys)
+    return [f"the case was generated from an older '{scene.name}' of the scene table;"
+            f" it runs with its own values, which differ in: {diffs}."
+            " Regenerate it (a new folder) to take the table's."]
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``drum-case``."""
     parser = argparse.ArgumentParser(prog="drum-case", description="Generate and run drum cases.")
@@ -316,6 +338,8 @@ def main(argv: list[str] | None = None) -> int:
             from cases.run import run_case
 
             scene = read_scene(args.case)
+            for line in table_differences(scene):
+                print(f"drum-case: note: {line}", file=sys.stderr)
             if args.until_steady or (scene.stop_when_steady and not args.no_resume
                                      and args.end_time is None):
                 from cases.steady import run_to_steady

@@ -125,3 +125,17 @@ def test_a_kept_variant_case_is_resumed_not_regenerated(tmp_path):
     with pytest.raises(SystemExit, match="another scene"):
         prepare_case(load_scene("size", cells=1400, end_time=1.0, max_co=2.0), case)
     assert (case / "0" / "marker").exists()
+
+
+def test_a_case_from_an_older_table_is_noted():
+    from dataclasses import replace
+
+    from cases.generate import table_differences
+    from cases.scene import load_scene
+
+    scene = load_scene("size")
+    assert table_differences(scene) == []
+    assert table_differences(replace(scene, end_time=30.0)) == []     # runs may go further
+    (note,) = table_differences(replace(scene, buoyancy_reference="mixture"))
+    assert "buoyancy_reference (case 'mixture', table 'air')" in note
+    assert table_differences(replace(scene, name="not_in_the_table")) == []
