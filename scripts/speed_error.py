@@ -5,7 +5,7 @@ Every variant is the ``size`` scene (175 and 1000 um at 1760 kg/m3, 15 %
 fill, 2 rpm, from a well-mixed bed at rest) with a few settings changed
 (``VARIANTS``): mesh, time step, pressure-velocity loop, model level,
 discretisation. Each runs ``--horizon`` simulated seconds and is compared
-with the reference run (``REFERENCE``: the 5456-cell mesh at maxCo 0.25) at
+with the reference run (``REFERENCE``: the 5456-cell mesh at maxCo 0.1) at
 the same times:
 
 - ``lacey_error``: |Lacey - Lacey_ref| at the horizon;
@@ -57,30 +57,32 @@ from cases.variants import case_folder, prepare_case
 from postprocess.tables import write_table
 
 SCENE = "size"
-REFERENCE = "reference: maxCo 0.25"
+REFERENCE = "reference: maxCo 0.1"
 #: the scene's own time step (maxCo 1, maxDeltaT 5e-3): the base of the
 #: model and discretisation variants
 _BASE: dict = {}
-#: name -> overrides of the size scene. Longest runs first (two run at a
-#: time); the 22000-cell run last, it is the one to leave out when short
-#: of time (``--only``).
+#: name -> overrides of the size scene, run in this order (two at a time):
+#: the reference and the study's setting first (the longest), then the
+#: time step and mesh, then the model and loop variants; the 22000-cell
+#: run last, the one to leave out when short of time (``--only``).
 VARIANTS: dict[str, dict] = {
-    REFERENCE: {"max_co": 0.25},
+    REFERENCE: {"max_co": 0.1},
     "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
-    "maxCo 0.5": {"max_co": 0.5},
     "maxCo 1 (scene)": _BASE,
-    "maxCo 1, maxDeltaT 1e-2": {"max_delta_t": 1e-2},
     "maxCo 2, maxDeltaT 2e-2": {"max_co": 2.0, "max_delta_t": 2e-2},
+    "maxCo 1, maxDeltaT 1e-2": {"max_delta_t": 1e-2},
+    "1400 cells": {**_BASE, "cells": 1400},
+    "1400 cells, maxCo 2, maxDeltaT 2e-2": {"cells": 1400, "max_co": 2.0, "max_delta_t": 2e-2},
     "mixture-referenced p_rgh": {**_BASE, "buoyancy_reference": "mixture"},
-    "momentum predictor": {**_BASE, "momentum_predictor": True},
     "equilibrium Theta": {**_BASE, "equilibrium": True},
     "no solid-solid drag": {**_BASE, "solid_solid_drag": False},
     "upwind": {**_BASE, "alpha_scheme": "upwind", "u_scheme": "upwind",
                "theta_scheme": "upwind"},
+    "maxCo 0.5": {"max_co": 0.5},
+    "maxCo 0.25": {"max_co": 0.25},
+    "momentum predictor": {**_BASE, "momentum_predictor": True},
     "1 outer corrector": {**_BASE, "n_outer_correctors": 1},
     "alphaMinFriction 0.5": {**_BASE, "alpha_min_friction": 0.5},
-    "1400 cells": {**_BASE, "cells": 1400},
-    "1400 cells, maxCo 2, maxDeltaT 2e-2": {"cells": 1400, "max_co": 2.0, "max_delta_t": 2e-2},
     "22000 cells": {**_BASE, "cells": 22000},
 }
 STUDY = "fixed dt 1e-3 (study)"
@@ -203,7 +205,7 @@ def pareto(rows: list[dict], x: str = "wall_s_per_rev", y: str = "map_l1_rel") -
                        for o in ok)}
 
 
-def plot(rows: list[dict], path: Path) -> Path:
+def plot(rows: list[dict], path: Path, reference: str = REFERENCE) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -214,7 +216,7 @@ def plot(rows: list[dict], path: Path) -> Path:
     for ax, key, label, tol in ((axes[0], "map_l1_rel", "alpha map L1 / mean alpha (window mean)",
                                  MAP_TOL),
                                 (axes[1], "angle_error_deg", "angle of repose error [deg]", None)):
-        pts = [r for r in rows if math.isfinite(r.get(key, math.nan)) and r["variant"] != REFERENCE]
+        pts = [r for r in rows if math.isfinite(r.get(key, math.nan)) and r["variant"] != reference]
         for r in pts:
             on_front = r["variant"] in front and key == "map_l1_rel"
             ax.plot(r["wall_s_per_rev"], r[key], "o", color="C3" if on_front else "C0")
@@ -224,7 +226,7 @@ def plot(rows: list[dict], path: Path) -> Path:
             line = sorted((r for r in pts if r["variant"] in front), key=lambda r: r["wall_s_per_rev"])
             ax.plot([r["wall_s_per_rev"] for r in line], [r[key] for r in line], "-", color="C3",
                     label="Pareto front")
-        ref = next((r for r in rows if r["variant"] == REFERENCE), None)
+        ref = next((r for r in rows if r["variant"] == reference), None)
         if ref is not None:
             ax.axvline(ref["wall_s_per_rev"], color="grey", ls=":", label="reference cost")
         if tol is not None:
@@ -236,15 +238,15 @@ def plot(rows: list[dict], path: Path) -> Path:
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
-    fig.suptitle("size scene: speed against error (reference: "
-                 f"{REFERENCE.split(': ')[1]}, 5456 cells)")
+    fig.suptitle(f"size scene: speed against error (reference: {reference})")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
 
 
-def table(names: list[str], cases: dict[str, Path], window_start: float) -> list[dict]:
+def table(names: list[str], cases: dict[str, Path], window_start: float,
+          reference: str = REFERENCE) -> list[dict]:
     """One row per finished variant (measures cached in each case)."""
     measured = {}
     for name in names:
@@ -262,15 +264,15 @@ def table(names: list[str], cases: dict[str, Path], window_start: float) -> list
                      "wall_s_per_rev": math.nan, "version": MEASURE_VERSION}
             cache.write_text(json.dumps(m, indent=1) + "\n")
         measured[name] = json.loads(cache.read_text())
-    ref = measured.get(REFERENCE)
+    ref = measured.get(reference)
     study = measured.get(STUDY)
     rows = []
     for name, m in measured.items():
-        row = {"variant": name, "overrides": json.dumps(VARIANTS[name]),
+        row = {"variant": name, "reference": reference, "overrides": json.dumps(VARIANTS[name]),
                **{k: v for k, v in m.items() if k not in ("window", "centroid_small_mm")}}
         if (ref is not None and m["status"] == "finished" and ref["status"] == "finished"
                 and "error" not in m and "error" not in ref):
-            row.update(errors(cases[name], m, cases[REFERENCE], ref))
+            row.update(errors(cases[name], m, cases[reference], ref))
             row["within_tolerance"] = (row["lacey_error"] <= LACEY_TOL
                                        and row["map_l1_rel"] <= MAP_TOL)
         if study is not None and "error" not in m:
@@ -284,6 +286,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workdir", type=Path, default=Path("run/speed_error"))
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--only", nargs="*", help="variant names (the reference is always run)")
+    parser.add_argument("--reference", default=REFERENCE,
+                        help="the variant the errors are measured against (default: %(default)s;"
+                             " another, finer-run variant while that one is not finished)")
     parser.add_argument("--horizon", type=float, default=10.0, help="simulated seconds")
     parser.add_argument("--window-start", type=float, default=4.0,
                         help="start of the averaging window [s]")
@@ -292,31 +297,31 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--report-only", action="store_true",
                         help="tabulate what has run, run nothing")
     args = parser.parse_args(argv)
-    unknown = [n for n in args.only or [] if n not in VARIANTS]
+    unknown = [n for n in [*(args.only or []), args.reference] if n not in VARIANTS]
     if unknown:
         parser.error(f"unknown variant {unknown[0]!r}; known: {', '.join(VARIANTS)}")
-    names = [n for n in VARIANTS if not args.only or n in args.only or n == REFERENCE]
+    names = [n for n in VARIANTS if not args.only or n in args.only or n == args.reference]
     args.workdir.mkdir(parents=True, exist_ok=True)
     cases = {n: case_folder(args.workdir, n) for n in names}
 
     def report() -> None:
-        rows = table(names, cases, args.window_start)
+        rows = table(names, cases, args.window_start, args.reference)
         if not rows:
             return
         write_table(args.output, rows)
-        plot(rows, args.output.with_suffix(".png"))
+        plot(rows, args.output.with_suffix(".png"), args.reference)
         keys = ("variant", "cells", "status", "wall_s_per_rev", "lacey_error", "map_l1_rel",
                 "snapshot_map_l1_rel", "angle_error_deg", "within_tolerance")
         print(" | ".join(keys))
         for r in rows:
             print(" | ".join(f"{r.get(k, ''):.3g}" if isinstance(r.get(k), float)
                              else str(r.get(k, "")) for k in keys), flush=True)
-        ref = next((r for r in rows if r["variant"] == REFERENCE), None)
+        ref = next((r for r in rows if r["variant"] == args.reference), None)
         if ref is not None and ref["status"] == "finished":
-            ref_m = json.loads((cases[REFERENCE] / "postProcessing" / "speed_error.json")
+            ref_m = json.loads((cases[args.reference] / "postProcessing" / "speed_error.json")
                                .read_text())
             print(f"reference snapshot noise (map L1 of its horizon against 1 s earlier):"
-                  f" {snapshot_noise(cases[REFERENCE], ref_m):.3f};"
+                  f" {snapshot_noise(cases[args.reference], ref_m):.3f};"
                   f" its window-mean angle {ref_m['angle_deg']:.1f} +- {ref_m['angle_se_deg']:.1f}"
                   " deg (standard error)")
 
