@@ -138,10 +138,10 @@ class Scene:
     momentum_predictor: bool = False
     face_momentum: bool = False
     partial_elimination: bool = False
-    #: density of p_rgh = p - rho g h: "mixture" (OpenFOAM's) or "air" (the
-    #: solvers' buoyancyReference patch, scripts/patches): the air's
-    #: removes the spurious air current over the bed (README, Results)
-    buoyancy_reference: str = "mixture"
+    #: density of p_rgh = p - rho g h: "air" (the solvers' buoyancyReference
+    #: patch, scripts/patches: no spurious air current over the bed) or
+    #: "mixture" (OpenFOAM's own choice); README, "Spurious air velocity"
+    buoyancy_reference: str = "air"
     implicit_phase_pressure: bool = True
     alpha_scheme: str = "vanLeer"
     u_scheme: str = "limitedLinearV 1"
