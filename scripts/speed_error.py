@@ -28,8 +28,10 @@ Costs: wall seconds per simulated revolution (one core per variant, two
 variants at a time on a two-core machine), steps, mean time step and the
 solver's peak resident memory. Health as in ``scripts/stability.py``.
 
-A variant is ``within_tolerance`` when ``lacey_error <= 0.02`` and
-``map_l1_rel <= 0.05``. Writes the table (CSV), after every finished
+A variant is ``healthy`` by the stability suite's checks (no NaN, packing,
+solids mass drift below 1e-6, bounded Theta) and ``within_tolerance`` when
+healthy with ``lacey_error <= 0.02`` and ``map_l1_rel <= 0.05``; the Pareto
+front is drawn through healthy variants only. Writes the table (CSV), after every finished
 variant, and the speed-against-error plot (PNG, Pareto front marked).
 Cases live in ``--workdir`` and resume when the script is run again.
 
@@ -55,6 +57,7 @@ from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
 from postprocess.tables import write_table
+from stability import DRIFT_LIMIT, PACKING_MARGIN, THETA_CAP
 
 SCENE = "size"
 REFERENCE = "reference: maxCo 0.1"
@@ -87,7 +90,7 @@ VARIANTS: dict[str, dict] = {
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: bump when measure() changes: cached measures of another version are redone
-MEASURE_VERSION = 2
+MEASURE_VERSION = 3
 LACEY_TOL = 0.02
 MAP_TOL = 0.05
 
@@ -126,6 +129,7 @@ def measure(case: Path, window_start: float) -> dict:
     }
     health = check(case)
     row.update({k: health[k] for k in ("nan", "max_solids", "mass_drift", "theta_max")})
+    row["alpha_max"] = float(c.scene["alpha_max"])
     times = c.times()
     window = [t for t in times if t >= window_start - 1e-9]
     sampler = BedSampler(c.mesh.centres, c.scene["drum_diameter"] / 2)
@@ -147,7 +151,7 @@ def measure(case: Path, window_start: float) -> dict:
         "active_layer_mm": float(np.nanmean(layers)) if np.isfinite(layers).any()
         else math.nan,
         # the spurious air current over the bed (README, foundation issue)
-        "air_max_mps": float(np.mean([b.air_max for b in beds])),
+        "air_max_mps": float(np.mean([b.air_max for b in beds])) if beds else math.nan,
         "version": MEASURE_VERSION,
     })
     return row
@@ -198,8 +202,9 @@ def snapshot_noise(ref_case: Path, ref: dict, lag: float = 1.0) -> float:
 
 # ----------------------------------------------------------------- table and plot
 def pareto(rows: list[dict], x: str = "wall_s_per_rev", y: str = "map_l1_rel") -> set[str]:
-    """Variants no other variant beats in both cost and error."""
-    ok = [r for r in rows if math.isfinite(r.get(y, math.nan)) and math.isfinite(r[x])]
+    """Healthy variants no other healthy variant beats in both cost and error."""
+    ok = [r for r in rows if math.isfinite(r.get(y, math.nan)) and math.isfinite(r[x])
+          and r.get("healthy", True)]
     return {r["variant"] for r in ok
             if not any(o[x] <= r[x] and o[y] <= r[y] and (o[x] < r[x] or o[y] < r[y])
                        for o in ok)}
@@ -219,7 +224,9 @@ def plot(rows: list[dict], path: Path, reference: str = REFERENCE) -> Path:
         pts = [r for r in rows if math.isfinite(r.get(key, math.nan)) and r["variant"] != reference]
         for r in pts:
             on_front = r["variant"] in front and key == "map_l1_rel"
-            ax.plot(r["wall_s_per_rev"], r[key], "o", color="C3" if on_front else "C0")
+            # an unhealthy run (mass drift, over-packing, NaN) is crossed out
+            ax.plot(r["wall_s_per_rev"], r[key], "o" if r.get("healthy", True) else "x",
+                    color="C3" if on_front else ("C0" if r.get("healthy", True) else "grey"))
             ax.annotate(r["variant"], (r["wall_s_per_rev"], r[key]), fontsize=7,
                         xytext=(3, 3), textcoords="offset points")
         if key == "map_l1_rel":
@@ -270,10 +277,14 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
     for name, m in measured.items():
         row = {"variant": name, "reference": reference, "overrides": json.dumps(VARIANTS[name]),
                **{k: v for k, v in m.items() if k not in ("window", "centroid_small_mm")}}
+        if "error" not in m:
+            row["healthy"] = (not m["nan"] and m["mass_drift"] < DRIFT_LIMIT
+                              and m["max_solids"] <= m["alpha_max"] + PACKING_MARGIN
+                              and m["theta_max"] < THETA_CAP)
         if (ref is not None and m["status"] == "finished" and ref["status"] == "finished"
                 and "error" not in m and "error" not in ref):
             row.update(errors(cases[name], m, cases[reference], ref))
-            row["within_tolerance"] = (row["lacey_error"] <= LACEY_TOL
+            row["within_tolerance"] = (row["healthy"] and row["lacey_error"] <= LACEY_TOL
                                        and row["map_l1_rel"] <= MAP_TOL)
         if study is not None and "error" not in m:
             row["speed_up_vs_study"] = study["wall_s_per_rev"] / m["wall_s_per_rev"]
@@ -310,8 +321,8 @@ def main(argv: list[str] | None = None) -> int:
             return
         write_table(args.output, rows)
         plot(rows, args.output.with_suffix(".png"), args.reference)
-        keys = ("variant", "cells", "status", "wall_s_per_rev", "lacey_error", "map_l1_rel",
-                "snapshot_map_l1_rel", "angle_error_deg", "within_tolerance")
+        keys = ("variant", "cells", "status", "healthy", "wall_s_per_rev", "lacey_error",
+                "map_l1_rel", "snapshot_map_l1_rel", "angle_error_deg", "within_tolerance")
         print(" | ".join(keys))
         for r in rows:
             print(" | ".join(f"{r.get(k, ''):.3g}" if isinstance(r.get(k), float)
