@@ -29,27 +29,29 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     coarse = {"cells": 1400}
     monkeypatch.setattr(speed_error, "VARIANTS", {
         speed_error.REFERENCE: {**coarse, "max_co": 0.25},
-        "maxCo 2": {**coarse, "max_co": 2.0, "max_delta_t": 1e-2},
+        "fixed dt 2e-3": {**coarse, "adjust_time_step": False, "delta_t": 2e-3},
         "unknown scheme": {**coarse, "alpha_scheme": "noSuchScheme"},
     })
-    monkeypatch.setattr(speed_error, "STUDY", "maxCo 2")
+    monkeypatch.setattr(speed_error, "STUDY", "fixed dt 2e-3")
     out = tmp_path / "table.csv"
     argv = ["--workdir", str(tmp_path / "work"), "--horizon", "0.06", "--window-start",
             "0.02", "--write-interval", "0.02", "-o", str(out)]
     assert speed_error.main(argv) == 1          # one variant failed
     rows = {r["variant"]: r for r in csv.DictReader(open(out))}
-    assert set(rows) == {speed_error.REFERENCE, "maxCo 2", "unknown scheme"}
-    ref, cheap, broken = rows[speed_error.REFERENCE], rows["maxCo 2"], rows["unknown scheme"]
+    assert set(rows) == {speed_error.REFERENCE, "fixed dt 2e-3", "unknown scheme"}
+    ref, cheap, broken = rows[speed_error.REFERENCE], rows["fixed dt 2e-3"], rows["unknown scheme"]
     assert ref["status"] == cheap["status"] == "finished"
     assert float(ref["map_l1_rel"]) == 0.0 and float(ref["lacey_error"]) == 0.0
-    # the cheaper run differs from the reference, by a finite amount
+    # the cheaper run (its steps are not the reference's: at rest both
+    # adjustable runs would grow the same steps) differs from the reference
+    assert cheap["healthy"] == "True"
     assert 0.0 < float(cheap["map_l1_rel"]) < 1.0
     assert math.isfinite(float(cheap["angle_error_deg"]))
     assert float(cheap["wall_s_per_rev"]) > 0 and float(cheap["speed_up_vs_study"]) == 1.0
     assert broken["status"] in ("diverged", "failed") and broken["map_l1_rel"] == ""
     assert out.with_suffix(".png").stat().st_size > 0
     # run again: nothing is re-run, the table is the same
-    before = (tmp_path / "work" / "maxCo_2" / "postProcessing" / "run_status.json").read_text()
+    before = (tmp_path / "work" / "fixed_dt_2e_3" / "postProcessing" / "run_status.json").read_text()
     speed_error.main(argv)
-    after = (tmp_path / "work" / "maxCo_2" / "postProcessing" / "run_status.json").read_text()
+    after = (tmp_path / "work" / "fixed_dt_2e_3" / "postProcessing" / "run_status.json").read_text()
     assert before == after
