@@ -278,7 +278,8 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
         row = {"variant": name, "reference": reference, "overrides": json.dumps(VARIANTS[name]),
                **{k: v for k, v in m.items() if k not in ("window", "centroid_small_mm")}}
         if "error" not in m:
-            row["healthy"] = (not m["nan"] and m["mass_drift"] < DRIFT_LIMIT
+            row["healthy"] = (m["status"] in ("finished", "interrupted") and not m["nan"]
+                              and m["mass_drift"] < DRIFT_LIMIT
                               and m["max_solids"] <= m["alpha_max"] + PACKING_MARGIN
                               and m["theta_max"] < THETA_CAP)
         if (ref is not None and m["status"] == "finished" and ref["status"] == "finished"
