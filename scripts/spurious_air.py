@@ -15,9 +15,10 @@ speed and the mean solids fraction ("dust") in the freeboard every 0.05 s:
 5. O-grid variants that leave the cause in place: ``faceMomentum``, no
    implicit phase pressure, a frictional-pressure coefficient 10 times
    smaller;
-6. ``o-grid, air-referenced p_rgh``: the fix, p_rgh = p - rho g h taken
+6. ``..., air-referenced p_rgh``: the fix, p_rgh = p - rho g h taken
    with the air's density instead of the mixture's (the solvers'
-   ``buoyancyReference`` patch, scene parameter ``buoyancy_reference``).
+   ``buoyancyReference`` patch, scene parameter ``buoyancy_reference``, the
+   scenes' default); rows 1-5 take the mixture's, OpenFOAM's own choice.
 
 Usage::
 
@@ -85,13 +86,17 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-o", "--output", type=Path)
     args = parser.parse_args(argv)
-    setups = {"o-grid": ({}, False, 0.0), "o-grid, g = 0": ({"gravity": 1e-6}, False, 0.0),
-              "cartesian": ({}, True, 0.0), "cartesian, tilted 25 deg": ({}, True, 25.0),
-              "o-grid, faceMomentum": ({"face_momentum": True}, False, 0.0),
-              "o-grid, explicit phase p": ({"implicit_phase_pressure": False}, False, 0.0),
-              "o-grid, Fr / 10": ({"friction_fr": 0.005}, False, 0.0),
-              # the fix: p_rgh with the air's density (buoyancyReference patch)
-              "o-grid, air-referenced p_rgh": ({"buoyancy_reference": "air"}, False, 0.0)}
+    # the diagnosis with OpenFOAM's own split (p_rgh with the mixture
+    # density), then the fix (with the air's: the scenes' default)
+    mix = {"buoyancy_reference": "mixture"}
+    setups = {"o-grid": (mix, False, 0.0), "o-grid, g = 0": ({**mix, "gravity": 1e-6}, False, 0.0),
+              "cartesian": (mix, True, 0.0), "cartesian, tilted 25 deg": (mix, True, 25.0),
+              "o-grid, faceMomentum": ({**mix, "face_momentum": True}, False, 0.0),
+              "o-grid, explicit phase p": ({**mix, "implicit_phase_pressure": False}, False, 0.0),
+              "o-grid, Fr / 10": ({**mix, "friction_fr": 0.005}, False, 0.0),
+              "o-grid, air-referenced p_rgh": ({"buoyancy_reference": "air"}, False, 0.0),
+              "cartesian, tilted 25 deg, air-referenced p_rgh": (
+                  {"buoyancy_reference": "air"}, True, 25.0)}
     rows = []
     with tempfile.TemporaryDirectory(prefix="air_") as tmp:
         for name, (overrides, cartesian, tilt) in setups.items():
