@@ -17,17 +17,16 @@ from __future__ import annotations
 import argparse
 import io
 import json
-import shutil
 import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from cases.generate import generate
 from postprocess.tables import write_table
 from cases.run import run_case
 from cases.scene import load_scene
+from cases.variants import case_folder, prepare_case
 from postprocess.io import DrumCase
 
 #: name -> scene overrides
@@ -43,29 +42,20 @@ def bench(scene_name: str, cells: int, sim_time: float, workdir: Path,
           variants: dict[str, dict] = VARIANTS, profile: bool = False) -> list[dict]:
     """Run every variant; return one row per variant.
 
-    A variant's overrides may name another ``scene``; it then shares the
-    mesh and gets its own initial fields. ``profile`` switches on OpenFOAM's
-    profiling and adds the solver's time split to each row.
+    A variant's overrides may name another ``scene``; every variant shares
+    the first one's mesh and sets its own initial fields. ``profile``
+    switches on OpenFOAM's profiling and adds the solver's time split to
+    each row.
     """
-    import subprocess
-
     rows = []
-    base, base_scene = None, None
+    base = None
     for name, overrides in variants.items():
         overrides = dict(overrides)
         this_scene = overrides.pop("scene", scene_name)
         scene = load_scene(this_scene, cells=cells, end_time=sim_time,
                            write_interval=sim_time / 2, **overrides)
-        case = workdir / name.replace(" ", "_").replace("(", "").replace(")", "")
-        generate(scene, case)
-        if base is not None:
-            shutil.copytree(base / "constant" / "polyMesh", case / "constant" / "polyMesh")
-            if this_scene == base_scene:
-                shutil.copytree(base / "0", case / "0")
-        # meshes only if there is no mesh yet, and writes 0 from 0.orig if missing
-        subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
-        if base is None:
-            base, base_scene = case, this_scene
+        case = prepare_case(scene, case_folder(workdir, name), base)
+        base = base or case
         if profile:
             enable_profiling(case)
         rc = run_case(case, progress_every=60, out=io.StringIO())

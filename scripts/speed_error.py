@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import json
 import math
 import multiprocessing
@@ -57,40 +58,39 @@ from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
 from postprocess.tables import write_table
-from stability import DRIFT_LIMIT, PACKING_MARGIN, THETA_CAP
+from stability import check, healthy
 
 SCENE = "size"
 REFERENCE = "reference: maxCo 0.1"
-#: the scene's own time step (maxCo 1, maxDeltaT 5e-3): the base of the
-#: model and discretisation variants
-_BASE: dict = {}
-#: name -> overrides of the size scene, run in this order (two at a time):
+#: name -> overrides of the size scene, run in this order (two at a time);
+#: the model and loop variants keep the scene's time step (maxCo 1,
+#: maxDeltaT 5e-3), "maxCo 1 (scene)":
 #: the reference and the study's setting first (the longest), then the
 #: time step and mesh, then the model and loop variants; the 22000-cell
 #: run last, the one to leave out when short of time (``--only``).
 VARIANTS: dict[str, dict] = {
     REFERENCE: {"max_co": 0.1},
     "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
-    "maxCo 1 (scene)": _BASE,
+    "maxCo 1 (scene)": {},
     "maxCo 2, maxDeltaT 2e-2": {"max_co": 2.0, "max_delta_t": 2e-2},
     "maxCo 1, maxDeltaT 1e-2": {"max_delta_t": 1e-2},
-    "1400 cells": {**_BASE, "cells": 1400},
+    "1400 cells": {"cells": 1400},
     "1400 cells, maxCo 2, maxDeltaT 2e-2": {"cells": 1400, "max_co": 2.0, "max_delta_t": 2e-2},
-    "mixture-referenced p_rgh": {**_BASE, "buoyancy_reference": "mixture"},
-    "equilibrium Theta": {**_BASE, "equilibrium": True},
-    "no solid-solid drag": {**_BASE, "solid_solid_drag": False},
-    "upwind": {**_BASE, "alpha_scheme": "upwind", "u_scheme": "upwind",
+    "mixture-referenced p_rgh": {"buoyancy_reference": "mixture"},
+    "equilibrium Theta": {"equilibrium": True},
+    "no solid-solid drag": {"solid_solid_drag": False},
+    "upwind": {"alpha_scheme": "upwind", "u_scheme": "upwind",
                "theta_scheme": "upwind"},
     "maxCo 0.5": {"max_co": 0.5},
     "maxCo 0.25": {"max_co": 0.25},
-    "momentum predictor": {**_BASE, "momentum_predictor": True},
-    "1 outer corrector": {**_BASE, "n_outer_correctors": 1},
-    "alphaMinFriction 0.5": {**_BASE, "alpha_min_friction": 0.5},
-    "22000 cells": {**_BASE, "cells": 22000},
+    "momentum predictor": {"momentum_predictor": True},
+    "1 outer corrector": {"n_outer_correctors": 1},
+    "alphaMinFriction 0.5": {"alpha_min_friction": 0.5},
+    "22000 cells": {"cells": 22000},
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: bump when measure() changes: cached measures of another version are redone
-MEASURE_VERSION = 3
+MEASURE_VERSION = 4
 LACEY_TOL = 0.02
 MAP_TOL = 0.05
 
@@ -115,7 +115,6 @@ def measure(case: Path, window_start: float) -> dict:
     from postprocess.io import DrumCase
     from postprocess.mixing import mixing_report
     from postprocess.report import measure as bed_measure
-    from stability import check
 
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     c = DrumCase(case)
@@ -129,7 +128,7 @@ def measure(case: Path, window_start: float) -> dict:
     }
     health = check(case)
     row.update({k: health[k] for k in ("nan", "max_solids", "mass_drift", "theta_max")})
-    row["alpha_max"] = float(c.scene["alpha_max"])
+    row["healthy"] = status["status"] in ("finished", "interrupted") and healthy(health)
     times = c.times()
     window = [t for t in times if t >= window_start - 1e-9]
     sampler = BedSampler(c.mesh.centres, c.scene["drum_diameter"] / 2)
@@ -157,11 +156,24 @@ def measure(case: Path, window_start: float) -> dict:
     return row
 
 
+@functools.lru_cache(maxsize=8)
+def _fields(case_path: str, times: float | tuple[float, ...]) -> dict:
+    """The compared fields of a case (cached: the reference's serve every variant)."""
+    from postprocess.compare import phase_fields
+    from postprocess.io import DrumCase
+
+    return phase_fields(DrumCase(case_path), list(times) if isinstance(times, tuple) else times)
+
+
 def map_error(case, ref, times, ref_times) -> float:
     """Largest relative L1 of a solid's alpha map against the reference's."""
-    from postprocess.compare import compare_fields, phase_fields
+    from postprocess.compare import compare_fields
 
-    fa, fb = phase_fields(case, times), phase_fields(ref, ref_times)
+    def key(t):
+        return tuple(t) if isinstance(t, list) else t
+
+    fa = _fields(str(case.path), key(times))
+    fb = _fields(str(ref.path), key(ref_times))
     worst = 0.0
     for d in compare_fields(case, ref, fa, fb):
         if d.field.startswith("alpha."):
@@ -176,10 +188,7 @@ def errors(case: Path, row: dict, ref_case: Path, ref: dict) -> dict:
 
     c, r = DrumCase(case), DrumCase(ref_case)
     if abs(row["horizon_s"] - ref["horizon_s"]) > 1e-6:
-        nan = math.nan
-        return {"lacey_error": nan, "centroid_error_mm": nan, "map_l1_rel": nan,
-                "snapshot_map_l1_rel": nan, "angle_error_deg": nan,
-                "active_layer_error_mm": nan}
+        return dict.fromkeys(ERROR_KEYS, math.nan)
     shared = [t for t in row["window"] if any(abs(t - s) < 1e-6 for s in ref["window"])]
     return {
         "lacey_error": abs(row["lacey"] - ref["lacey"]),
@@ -189,6 +198,10 @@ def errors(case: Path, row: dict, ref_case: Path, ref: dict) -> dict:
         "angle_error_deg": abs(row["angle_deg"] - ref["angle_deg"]),
         "active_layer_error_mm": abs(row["active_layer_mm"] - ref["active_layer_mm"]),
     }
+
+
+ERROR_KEYS = ("lacey_error", "centroid_error_mm", "map_l1_rel", "snapshot_map_l1_rel",
+              "angle_error_deg", "active_layer_error_mm")
 
 
 def snapshot_noise(ref_case: Path, ref: dict, lag: float = 1.0) -> float:
@@ -268,6 +281,7 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
                 m = measure(case, window_start)
             except (ValueError, RuntimeError, OSError) as err:  # e.g. diverged before a write
                 m = {"status": json.loads(status.read_text())["status"], "error": str(err),
+                     "healthy": False,
                      "wall_s_per_rev": math.nan, "version": MEASURE_VERSION}
             cache.write_text(json.dumps(m, indent=1) + "\n")
         measured[name] = json.loads(cache.read_text())
@@ -277,11 +291,6 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
     for name, m in measured.items():
         row = {"variant": name, "reference": reference, "overrides": json.dumps(VARIANTS[name]),
                **{k: v for k, v in m.items() if k not in ("window", "centroid_small_mm")}}
-        if "error" not in m:
-            row["healthy"] = (m["status"] in ("finished", "interrupted") and not m["nan"]
-                              and m["mass_drift"] < DRIFT_LIMIT
-                              and m["max_solids"] <= m["alpha_max"] + PACKING_MARGIN
-                              and m["theta_max"] < THETA_CAP)
         if (ref is not None and m["status"] == "finished" and ref["status"] == "finished"
                 and "error" not in m and "error" not in ref):
             row.update(errors(cases[name], m, cases[reference], ref))

@@ -109,6 +109,12 @@ def check(case: Path) -> dict:
             "theta_max": theta_max, "theta_ok": theta_max < THETA_CAP}
 
 
+def healthy(health: dict) -> bool:
+    """Whether the written times :func:`check` looked at pass every check."""
+    return (not health["nan"] and health["packing_ok"] and health["mass_ok"]
+            and health["theta_ok"])
+
+
 def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
                   write_interval: float | None = None, mesh_from: Path | None = None) -> dict:
     """Generate, mesh, run and check one hard case.
@@ -127,8 +133,7 @@ def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
            "status": status["status"], "message": status["message"] if rc else "",
            "sim_time_s": status["sim_time"], "wall_s": round(status["wall_seconds_total"], 1)}
     row.update(check(case))
-    row["healthy"] = (rc == 0 and not row["nan"] and row["packing_ok"] and row["mass_ok"]
-                      and row["theta_ok"])
+    row["healthy"] = rc == 0 and healthy(row)
     return row
 
 
