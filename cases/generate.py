@@ -77,7 +77,8 @@ def scene_values(scene: Scene) -> dict[str, str]:
                                 'libs            ("libmultiSolidKineticTheory.so");')
         values.update(multiphase_values(scene))
     else:
-        values["libs_entry"] = ""
+        values["libs_entry"] = ('// the mu(I) friction of src/ (on LD_LIBRARY_PATH)\n'
+                                'libs            ("libtwoPhaseKineticTheory.so");')
     if len(solids) == 1:
         # Two-phase templates name their one solid in case-wide files.
         values.update(phase_values(scene, 0))

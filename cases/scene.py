@@ -29,14 +29,16 @@ SOLVER_MODELS = {
         "viscosity_model": ("Gidaspow", "Syamlal", "HrenyaSinclair", "none"),
         "conductivity_model": ("Gidaspow", "Syamlal", "HrenyaSinclair"),
         "granular_pressure_model": ("Lun", "SyamlalRogersOBrien"),
-        "frictional_stress_model": ("JohnsonJacksonSchaeffer", "JohnsonJackson", "Schaeffer"),
+        # muI: src/twoPhaseKineticTheory
+        "frictional_stress_model": ("JohnsonJacksonSchaeffer", "JohnsonJackson", "Schaeffer",
+                                    "muI"),
     },
     "reactingMultiphaseEulerFoam": {
         "radial_model": ("SinclairJackson", "CarnahanStarling", "MaAhmadi"),
         "viscosity_model": ("Gidaspow",),
         "conductivity_model": ("Gidaspow",),
         "granular_pressure_model": ("Lun",),
-        "frictional_stress_model": ("JohnsonJacksonSchaeffer",),
+        "frictional_stress_model": ("JohnsonJacksonSchaeffer", "muI"),
     },
 }
 FILL_DEFINITIONS = ("height", "volume")
@@ -112,6 +114,10 @@ class Scene:
     friction_p: float = 5.0
     friction_angle: float = 28.5
     friction_alpha_delta_min: float = 0.05
+    #: muI only: friction angle of fast flow (mu2 = sin), and the inertial
+    #: number half-way between sin(friction_angle) and mu2
+    friction_angle_fast: float = 60.0
+    friction_i0: float = 0.279
     max_nut: float = 1000.0
     # multi-solid library only (reactingMultiphaseEulerFoam)
     dilatation_dissipation: bool = True
@@ -375,6 +381,11 @@ def validate(scene: Scene) -> None:
     if not 0.0 < scene.friction_angle < 90.0:
         raise SceneError(f"parameter 'friction_angle' is in degrees, in (0, 90), got"
                          f" {scene.friction_angle}")
+    if not scene.friction_angle <= scene.friction_angle_fast < 90.0:
+        raise SceneError(f"parameter 'friction_angle_fast' is in degrees, in [friction_angle,"
+                         f" 90), got {scene.friction_angle_fast}")
+    if not scene.friction_i0 > 0.0:
+        raise SceneError(f"parameter 'friction_i0' must be positive, got {scene.friction_i0}")
     if scene.min_revolutions < 0:
         raise SceneError(f"parameter 'min_revolutions' must not be negative, got"
                          f" {scene.min_revolutions}")

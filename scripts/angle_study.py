@@ -47,6 +47,19 @@ VARIANTS: dict[str, dict] = {
     "mixture-referenced p_rgh": {"buoyancy_reference": "mixture"},
     "air-referenced p_rgh, friction from 0.25": {"buoyancy_reference": "air",
                                                  "alpha_min_friction": 0.25},
+    # rate-dependent friction (src/: muI): sin(phi) at rest, sin(phi2) in fast flow
+    "mu(I) 40-60 deg, I0 0.279": {"frictional_stress_model": "muI", "friction_angle": 40.0,
+                                  "friction_angle_fast": 60.0, "friction_i0": 0.279},
+    "mu(I) 36-60 deg, I0 0.1": {"frictional_stress_model": "muI", "friction_angle": 36.0,
+                                "friction_angle_fast": 60.0, "friction_i0": 0.1},
+    # ... with a denser flowing layer: more collisional dissipation, or
+    # friction from a lower solids fraction
+    "mu(I) 36-60 deg, I0 0.1, restitution 0.7": {
+        "frictional_stress_model": "muI", "friction_angle": 36.0, "friction_angle_fast": 60.0,
+        "friction_i0": 0.1, "restitution": 0.7},
+    "mu(I) 36-60 deg, I0 0.1, friction from 0.2": {
+        "frictional_stress_model": "muI", "friction_angle": 36.0, "friction_angle_fast": 60.0,
+        "friction_i0": 0.1, "alpha_min_friction": 0.2},
 }
 
 

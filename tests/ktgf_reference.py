@@ -75,6 +75,16 @@ def frictional_pressure_share(solids: list[Solid], s: int, *, fr: float, eta: fl
     return np.maximum(solids[s].alpha, 0.0) / np.maximum(alphas, residual_alpha) * pf
 
 
+def inertial_number(gamma_dot: np.ndarray, d: float, p_by_rho: np.ndarray) -> np.ndarray:
+    """I = gammaDot d / sqrt(p/rho_p) (Jop, Forterre and Pouliquen 2006)."""
+    return gamma_dot * d / np.sqrt(p_by_rho)
+
+
+def mu_of_i(inertial: np.ndarray, mus: float, mu2: float, i0: float) -> np.ndarray:
+    """mu(I) = mus + (mu2 - mus)/(I0/I + 1)."""
+    return mus + (mu2 - mus) / (i0 / inertial + 1.0)
+
+
 def shear_viscosity(solid: Solid, g0_ss: np.ndarray) -> np.ndarray:
     """Gidaspow (1994) shear viscosity over density, alpha-weighted [m2/s].
 

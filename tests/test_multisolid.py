@@ -18,39 +18,11 @@ import pytest
 from foamlib import FoamFile, FoamFieldFile
 
 import ktgf_reference as ref
-from conftest import requires_openfoam, run
+from conftest import box_case, requires_openfoam, run
 
 pytestmark = requires_openfoam
 
 N = 5  # cells per side of the closure box
-BOX = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
-convertToMeters 1;
-vertices ( (0 0 0) ({L} 0 0) ({L} {H} 0) (0 {H} 0) (0 0 0.01) ({L} 0 0.01) ({L} {H} 0.01) (0 {H} 0.01) );
-blocks ( hex (0 1 2 3 4 5 6 7) ({nx} {ny} 1) simpleGrading (1 1 1) );
-boundary
-(
-    wall {{ type wall; faces ( (3 7 6 2) (0 4 7 3) (2 6 5 1) (1 5 4 0) ); }}
-    front {{ type empty; faces ( (4 5 6 7) ); }}
-    back {{ type empty; faces ( (0 3 2 1) ); }}
-);
-"""
-
-
-def box_case(tmp: Path, name: str, *, nx: int, ny: int, length: float, height: float,
-             **overrides) -> Path:
-    """A three-phase case of the size scene on a blockMesh box (no drum mesh)."""
-    from cases.generate import generate
-    from cases.scene import load_scene
-
-    scene = load_scene("size", **overrides)
-    case = generate(scene, tmp / name)
-    (case / "system" / "blockMeshDict").write_text(
-        BOX.format(L=length, H=height, nx=nx, ny=ny))
-    run(["blockMesh"], case, "blockMesh")
-    run(["cp", "-r", "0.orig", "0"], case, "cp")
-    return case
-
-
 def _write(case: Path, name: str, values: np.ndarray) -> None:
     f = FoamFieldFile(case / "0" / name)
     with f:
@@ -64,19 +36,18 @@ ALPHA_MAX, ALPHA_MIN_FRICTION, RESIDUAL = 0.62, 0.35, 1e-4
 FRICTION_CFR = 0.1
 
 
-@pytest.fixture(scope="module")
-def closure_case(tmp_path_factory):
-    """One 1e-10 s step from prescribed fields; returns (case, solids, time)."""
-    tmp = tmp_path_factory.mktemp("closures")
+def closure_run(tmp: Path, name: str, **overrides):
+    """One 1e-10 s step from prescribed fields; returns (case, solids, field)."""
     # Different densities, so that a denominator with rho_l twice shows.
     case = box_case(
-        tmp, "closures", nx=N, ny=N, length=0.05, height=0.05,
+        tmp, name, nx=N, ny=N, length=0.05, height=0.05,
         phases=[{"name": "small", "diameter": 175e-6, "density": 1760.0, "fraction": 0.5},
                 {"name": "large", "diameter": 1000e-6, "density": 3000.0, "fraction": 0.5}],
         restitution=E, alpha_max=ALPHA_MAX, alpha_min_friction=ALPHA_MIN_FRICTION,
         friction_fr=FR, friction_eta=ETA, friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
         solid_friction_coefficient=FRICTION_CFR, write_format="ascii", n_outer_correctors=1,
-        adjust_time_step=False, delta_t=1e-10, end_time=1e-10, write_interval=1e-10)
+        adjust_time_step=False, delta_t=1e-10, end_time=1e-10, write_interval=1e-10,
+        **overrides)
     n = N * N
     rng = np.random.default_rng(7)
     # Total solids from dilute to past alphaMinFriction; compositions 10-90 %.
@@ -115,6 +86,25 @@ def closure_case(tmp_path_factory):
     solids = [ref.Solid(field(f"alpha.{p}"), field(f"Theta.{p}"), velocity[p], d, rho, E)
               for p, d, rho in (("small", 175e-6, 1760.0), ("large", 1000e-6, 3000.0))]
     return case, solids, field
+
+
+@pytest.fixture(scope="module")
+def closure_case(tmp_path_factory):
+    """The closures of the table's models, one step from prescribed fields."""
+    return closure_run(tmp_path_factory.mktemp("closures"), "closures")
+
+
+#: mu(I) coefficients of the closure box: a small I0, so that mu(I) is far
+#: from sin(phi) at the box's inertial numbers and a wrong I shows
+PHI, PHI2, I0 = 40.0, 60.0, 0.002
+
+
+@pytest.fixture(scope="module")
+def closure_case_mu_i(tmp_path_factory):
+    """The same step with the mu(I) friction (src/.../frictionalStressModels/muI)."""
+    return closure_run(tmp_path_factory.mktemp("closures_mu_i"), "closures_mu_i",
+                       frictional_stress_model="muI", friction_angle=PHI,
+                       friction_angle_fast=PHI2, friction_i0=I0)
 
 
 def _close(actual, expected, what):
@@ -167,6 +157,40 @@ def test_viscosities_and_conductivity(closure_case):
         _close(kinetic, np.minimum(ref.shear_viscosity(solids[s], g), 1000.0), f"nu_s of {name}")
         _close(field(f"lambda.{name}"), ref.bulk_viscosity(solids[s], g), f"lambda of {name}")
         _close(field(f"kappa.{name}"), ref.conductivity(solids[s], g), f"kappa of {name}")
+
+
+def test_mu_i_friction_is_schaeffer_times_mu_of_i_over_sin_phi(closure_case,
+                                                                closure_case_mu_i):
+    """nu_mu(I) = nu_Schaeffer mu(I)/sin(phi), with I from the mixture's pressure.
+
+    The shear rate is recovered from the Schaeffer run (nu = pf/rho sin(phi)
+    / gammaDot); the two runs start from the same fields and take the same
+    1e-10 s step.
+    """
+    _, solids, field = closure_case
+    _, _, field_mu_i = closure_case_mu_i
+    alphas = ref.total_solids(solids)
+    mus, mu2 = np.sin(np.radians(PHI)), np.sin(np.radians(PHI2))
+    for s, name in enumerate(("small", "large")):
+        solid = solids[s]
+        nu_s, nu_i = field(f"nuFric.{name}"), field_mu_i(f"nuFric.{name}")
+        pf_by_rho = field(f"pf.{name}") / solid.density
+        # cells with friction, below the maxNut cap in both runs
+        cells = ((nu_s > 0) & (field(f"nut.{name}") < 999.0)
+                 & (field_mu_i(f"nut.{name}") < 999.0))
+        assert cells.sum() >= 3, f"{name}: too few frictional cells below the cap"
+        gamma_dot = pf_by_rho[cells] * mus / nu_s[cells]
+        p_mixture_by_rho = pf_by_rho[cells] * alphas[cells] / solid.alpha[cells]
+        inertial = ref.inertial_number(gamma_dot, solid.diameter, p_mixture_by_rho)
+        expected = pf_by_rho[cells] * ref.mu_of_i(inertial, mus, mu2, I0) / gamma_dot
+        assert np.max(expected / nu_s[cells]) > 1.05, "mu(I) must differ from sin(phi) here"
+        worst = np.max(np.abs(nu_i[cells] / expected - 1))
+        assert worst < 1e-4, f"{name}: mu(I) viscosity off by {worst:.2e} relative"
+        # ... and I from the phase's share of the pressure would fail here
+        wrong = pf_by_rho[cells] * ref.mu_of_i(
+            ref.inertial_number(gamma_dot, solid.diameter, pf_by_rho[cells]),
+            mus, mu2, I0) / gamma_dot
+        assert np.max(np.abs(wrong / expected - 1)) > 1e-3
 
 
 def test_solid_solid_exchange(closure_case):

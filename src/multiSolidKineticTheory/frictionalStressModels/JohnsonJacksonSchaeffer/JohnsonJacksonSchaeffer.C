@@ -113,6 +113,8 @@ JohnsonJacksonSchaeffer::nu
     const volScalarField& alphas,
     const dimensionedScalar& alphaMinFriction,
     const volScalarField& pfByRho,
+    const volScalarField&,
+    const volScalarField&,
     const volSymmTensorField& D,
     const volVectorField& U
 ) const

@@ -75,7 +75,10 @@ class JohnsonJacksonSchaeffer
 :
     public mixtureFrictionalStressModel
 {
-    // Private data
+protected:
+
+    // Protected data (muI adds a rate-dependent friction coefficient to
+    // this pressure)
 
         dictionary coeffDict_;
 
@@ -132,6 +135,8 @@ public:
             const volScalarField& alphas,
             const dimensionedScalar& alphaMinFriction,
             const volScalarField& pfByRho,
+            const volScalarField& pByRho,
+            const volScalarField& d,
             const volSymmTensorField& D,
             const volVectorField& U
         ) const;

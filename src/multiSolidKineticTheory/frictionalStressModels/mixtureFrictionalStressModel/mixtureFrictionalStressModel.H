@@ -130,12 +130,17 @@ public:
 
         //- Frictional kinematic viscosity of one phase [m2/s]
         //  pfByRho: the phase's share of pf over its density;
+        //  pByRho: the mixture's pf over the phase's density (the pressure
+        //  a rate-dependent friction scales the shear rate with);
+        //  d: the phase's particle diameter;
         //  D, U: the phase's strain rate and velocity
         virtual tmp<volScalarField> nu
         (
             const volScalarField& alphas,
             const dimensionedScalar& alphaMinFriction,
             const volScalarField& pfByRho,
+            const volScalarField& pByRho,
+            const volScalarField& d,
             const volSymmTensorField& D,
             const volVectorField& U
         ) const = 0;

@@ -866,20 +866,24 @@ void Foam::RASModels::multiSolidKineticTheoryModel::correct()
 
         // Frictional pressure: the mixture's, shared by solids fraction
         const volScalarField alphasTot(alphas());
-        pf_ =
-            alpha/max(alphasTot, residualAlpha_)
-           *frictionalStressModel_->frictionalPressure
+        const volScalarField pfMixture
+        (
+            frictionalStressModel_->frictionalPressure
             (
                 alphasTot,
                 alphaMinFriction_,
                 alphaMax_
-            );
+            )
+        );
+        pf_ = alpha/max(alphasTot, residualAlpha_)*pfMixture;
 
         nuFric_ = frictionalStressModel_->nu
         (
             alphasTot,
             alphaMinFriction_,
             pf_/rho,
+            pfMixture/rho,
+            da,
             D,
             U_
         );

@@ -1,0 +1,149 @@
+/*---------------------------------------------------------------------------*\
+  drum-ktgf | multi-solid kinetic theory of granular flow for
+            | reactingMultiphaseEulerFoam (OpenFOAM v1912)
+-------------------------------------------------------------------------------
+License
+    This file is part of drum-ktgf.
+
+    drum-ktgf is free software: you can redistribute it and/or modify it
+    under the terms of the GNU General Public License as published by the
+    Free Software Foundation, either version 3 of the License, or (at your
+    option) any later version. See <http://www.gnu.org/licenses/>.
+
+\*---------------------------------------------------------------------------*/
+
+#include "muI.H"
+#include "muIRheology.H"
+#include "addToRunTimeSelectionTable.H"
+#include "mathematicalConstants.H"
+
+// * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
+
+namespace Foam
+{
+namespace multiSolidKineticTheoryModels
+{
+namespace frictionalStressModels
+{
+    defineTypeNameAndDebug(muI, 0);
+
+    addToRunTimeSelectionTable
+    (
+        mixtureFrictionalStressModel,
+        muI,
+        dictionary
+    );
+}
+}
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::multiSolidKineticTheoryModels::frictionalStressModels::muI::muI
+(
+    const dictionary& dict
+)
+:
+    JohnsonJacksonSchaeffer(dict),
+    muICoeffDict_(dict.subDict(typeName + "Coeffs")),
+    phi2_("phi2", dimless, muICoeffDict_),
+    I0_("I0", dimless, muICoeffDict_)
+{
+    phi2_ *= constant::mathematical::pi/180.0;
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+Foam::tmp<Foam::volScalarField>
+Foam::multiSolidKineticTheoryModels::frictionalStressModels::muI::nu
+(
+    const volScalarField& alphas,
+    const dimensionedScalar& alphaMinFriction,
+    const volScalarField& pfByRho,
+    const volScalarField& pByRho,
+    const volScalarField& d,
+    const volSymmTensorField& D,
+    const volVectorField& U
+) const
+{
+    tmp<volScalarField> tnu
+    (
+        volScalarField::New
+        (
+            "muI:nu",
+            U.mesh(),
+            dimensionedScalar(dimViscosity, Zero)
+        )
+    );
+    volScalarField& nuf = tnu.ref();
+
+    const scalar mus = sin(phi_.value());
+    const scalar mu2 = sin(phi2_.value());
+    const scalar I0 = I0_.value();
+
+    forAll(D, celli)
+    {
+        if (alphas[celli] > alphaMinFriction.value())
+        {
+            const scalar gammaDot = muIRheology::shearRate(D[celli]);
+            const scalar I = muIRheology::inertialNumber
+            (
+                gammaDot, d[celli], pByRho[celli]
+            );
+            nuf[celli] =
+                pfByRho[celli]*muIRheology::mu(I, mus, mu2, I0)
+               /(gammaDot + 2*SMALL);
+        }
+    }
+
+    // On walls, the shear rate from the normal gradient of the velocity
+    volScalarField::Boundary& nufBf = nuf.boundaryFieldRef();
+    forAll(nufBf, patchi)
+    {
+        if (!nufBf[patchi].coupled())
+        {
+            const scalarField gammaDot
+            (
+                mag(U.boundaryField()[patchi].snGrad())
+            );
+            const scalarField& pfByRhop = pfByRho.boundaryField()[patchi];
+            const scalarField& pByRhop = pByRho.boundaryField()[patchi];
+            const scalarField& dp = d.boundaryField()[patchi];
+            scalarField& nufp = nufBf[patchi];
+
+            forAll(nufp, facei)
+            {
+                const scalar I = muIRheology::inertialNumber
+                (
+                    gammaDot[facei], dp[facei], pByRhop[facei]
+                );
+                nufp[facei] =
+                    pfByRhop[facei]*muIRheology::mu(I, mus, mu2, I0)
+                   /(gammaDot[facei] + SMALL);
+            }
+        }
+    }
+
+    nuf.correctBoundaryConditions();
+
+    return tnu;
+}
+
+
+bool Foam::multiSolidKineticTheoryModels::frictionalStressModels::muI::read()
+{
+    JohnsonJacksonSchaeffer::read();
+
+    muICoeffDict_ <<= dict_.subDict(typeName + "Coeffs");
+
+    phi2_.read(muICoeffDict_);
+    phi2_ *= constant::mathematical::pi/180.0;
+    I0_.read(muICoeffDict_);
+
+    return true;
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,102 @@
+"""The mu(I) friction for twoPhaseEulerFoam (src/twoPhaseKineticTheory).
+
+A 25-cell box of the monodisperse scene with prescribed fractions and random
+velocities takes one 1e-10 s step twice, once with v1912's
+JohnsonJacksonSchaeffer and once with ``muI``. From the same fields, the
+frictional viscosities must differ by mu(I)/sin(phi) exactly, with the shear
+rate recovered from the Schaeffer run; and ``muI`` with phi2 = phi must be
+that model. (The multi-solid counterpart is in tests/test_multisolid.py.)
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from foamlib import FoamFieldFile, FoamFile
+
+import ktgf_reference as ref
+from conftest import box_case, requires_openfoam, run
+
+pytestmark = requires_openfoam
+
+N = 5
+PHI, PHI2, I0 = 40.0, 60.0, 0.002
+FR, ETA, P_EXP, DELTA_MIN = 0.05, 2.0, 5.0, 0.05
+ALPHA_MAX, ALPHA_MIN_FRICTION = 0.62, 0.35
+D, RHO = 1000e-6, 3000.0
+
+
+def one_step(tmp: Path, name: str, **overrides):
+    """The box after one 1e-10 s step; returns a reader of its fields."""
+    case = box_case(tmp, name, nx=N, ny=N, length=0.05, height=0.05,
+                    scene_name="monodisperse", alpha_max=ALPHA_MAX,
+                    alpha_min_friction=ALPHA_MIN_FRICTION, friction_fr=FR, friction_eta=ETA,
+                    friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN, friction_angle=PHI,
+                    write_format="ascii", n_outer_correctors=1, adjust_time_step=False,
+                    delta_t=1e-10, end_time=1e-10, write_interval=1e-10, **overrides)
+    rng = np.random.default_rng(11)
+    n = N * N
+    alpha = np.linspace(0.30, 0.60, n)  # below and above alphaMinFriction
+    u = rng.uniform(-0.2, 0.2, (n, 3))
+    u[:, 2] = 0.0
+    for field, values in (("alpha.particles", alpha), ("alpha.air", 1 - alpha),
+                          ("U.particles", u), ("Theta.particles", rng.uniform(1e-4, 1e-2, n))):
+        with FoamFieldFile(case / "0" / field) as f:
+            f.internal_field = values
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["writeControl"] = "timeStep"
+        cd["writeInterval"] = 1
+        cd["writePrecision"] = 15
+    run(["twoPhaseEulerFoam"], case, "twoPhaseEulerFoam")
+    t = max((d for d in case.iterdir() if d.is_dir() and d.name[0].isdigit()
+             and d.name not in ("0", "0.orig")), key=lambda d: float(d.name))
+    return lambda field: np.asarray(FoamFieldFile(t / field).internal_field, dtype=float)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("mu_i")
+    return {
+        "schaeffer": one_step(tmp, "schaeffer"),
+        "mu_i": one_step(tmp, "mu_i", frictional_stress_model="muI",
+                         friction_angle_fast=PHI2, friction_i0=I0),
+        "mu_i_flat": one_step(tmp, "mu_i_flat", frictional_stress_model="muI",
+                              friction_angle_fast=PHI, friction_i0=I0),
+    }
+
+
+def _frictional_cells(runs, *names):
+    """Cells with friction, below the maxNut cap in every named run."""
+    nu = runs["schaeffer"]("nuFric.particles")
+    cells = nu > 0
+    for name in names:
+        cells &= runs[name]("nut.particles") < 999.0
+    assert cells.sum() >= 3, "too few frictional cells below the cap"
+    return cells
+
+
+def test_mu_i_viscosity_is_schaeffer_times_mu_of_i_over_sin_phi(runs):
+    cells = _frictional_cells(runs, "schaeffer", "mu_i")
+    alpha = runs["schaeffer"]("alpha.particles")[cells]
+    solid = ref.Solid(alpha, np.zeros_like(alpha), None, D, RHO, 0.9)
+    pf_by_rho = ref.frictional_pressure_share(
+        [solid], 0, fr=FR, eta=ETA, p=P_EXP, alpha_max=ALPHA_MAX,
+        alpha_min_friction=ALPHA_MIN_FRICTION, alpha_delta_min=DELTA_MIN,
+        residual_alpha=1e-4) / RHO
+    mus, mu2 = np.sin(np.radians(PHI)), np.sin(np.radians(PHI2))
+    nu_s = runs["schaeffer"]("nuFric.particles")[cells]
+    gamma_dot = pf_by_rho * mus / nu_s
+    inertial = ref.inertial_number(gamma_dot, D, pf_by_rho)
+    expected = pf_by_rho * ref.mu_of_i(inertial, mus, mu2, I0) / gamma_dot
+    assert np.max(expected / nu_s) > 1.05, "mu(I) must differ from sin(phi) here"
+    worst = np.max(np.abs(runs["mu_i"]("nuFric.particles")[cells] / expected - 1))
+    assert worst < 1e-4, f"mu(I) viscosity off by {worst:.2e} relative"
+
+
+def test_mu_i_with_equal_angles_is_johnson_jackson_schaeffer(runs):
+    cells = _frictional_cells(runs, "schaeffer", "mu_i_flat")
+    nu_s = runs["schaeffer"]("nuFric.particles")[cells]
+    worst = np.max(np.abs(runs["mu_i_flat"]("nuFric.particles")[cells] / nu_s - 1))
+    assert worst < 1e-9, f"phi2 = phi differs from JohnsonJacksonSchaeffer by {worst:.2e}"
