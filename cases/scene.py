@@ -42,6 +42,8 @@ SOLVER_MODELS = {
     },
 }
 FILL_DEFINITIONS = ("height", "volume")
+#: what the mu(I) friction acts on (src/twoPhaseKineticTheory: muI)
+FRICTION_PRESSURES = ("frictional", "total")
 #: "mixed": every phase at its share of alpha_initial everywhere in the bed;
 #: "layered": the phases stacked from the bottom in table order, each at
 #: alpha_initial over its share of the bed's area.
@@ -118,6 +120,9 @@ class Scene:
     #: number half-way between sin(friction_angle) and mu2
     friction_angle_fast: float = 60.0
     friction_i0: float = 0.279
+    #: muI only: the pressure the friction acts on, "frictional" (pf) or
+    #: "total" (pf + the kinetic theory's Lun pressure; twoPhaseEulerFoam)
+    friction_pressure: str = "frictional"
     max_nut: float = 1000.0
     # multi-solid library only (reactingMultiphaseEulerFoam)
     dilatation_dissipation: bool = True
@@ -384,6 +389,13 @@ def validate(scene: Scene) -> None:
     if not scene.friction_angle <= scene.friction_angle_fast < 90.0:
         raise SceneError(f"parameter 'friction_angle_fast' is in degrees, in [friction_angle,"
                          f" 90), got {scene.friction_angle_fast}")
+    if scene.friction_pressure not in FRICTION_PRESSURES:
+        raise SceneError(f"parameter 'friction_pressure' must be one of {FRICTION_PRESSURES},"
+                         f" got {scene.friction_pressure!r}")
+    if scene.friction_pressure == "total" and (
+            scene.solver != "twoPhaseEulerFoam" or scene.granular_pressure_model != "Lun"):
+        raise SceneError("parameter 'friction_pressure' = 'total' needs solver"
+                         " 'twoPhaseEulerFoam' and granular_pressure_model 'Lun'")
     if not scene.friction_i0 > 0.0:
         raise SceneError(f"parameter 'friction_i0' must be positive, got {scene.friction_i0}")
     if scene.min_revolutions < 0:

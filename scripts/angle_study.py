@@ -57,6 +57,13 @@ VARIANTS: dict[str, dict] = {
     "mu(I) 36-60 deg, I0 0.1, restitution 0.7": {
         "frictional_stress_model": "muI", "friction_angle": 36.0, "friction_angle_fast": 60.0,
         "friction_i0": 0.1, "restitution": 0.7},
+    # ... acting on the frictional plus the kinetic-collisional pressure
+    "mu(I) 36-60 deg, I0 0.1, total pressure": {
+        "frictional_stress_model": "muI", "friction_angle": 36.0, "friction_angle_fast": 60.0,
+        "friction_i0": 0.1, "friction_pressure": "total"},
+    "mu(I) 30-50 deg, I0 0.1, total pressure": {
+        "frictional_stress_model": "muI", "friction_angle": 30.0, "friction_angle_fast": 50.0,
+        "friction_i0": 0.1, "friction_pressure": "total"},
     "mu(I) 36-60 deg, I0 0.1, friction from 0.2": {
         "frictional_stress_model": "muI", "friction_angle": 36.0, "friction_angle_fast": 60.0,
         "friction_i0": 0.1, "alpha_min_friction": 0.2},

@@ -26,6 +26,7 @@ PHI, PHI2, I0 = 40.0, 60.0, 0.002
 FR, ETA, P_EXP, DELTA_MIN = 0.05, 2.0, 5.0, 0.05
 ALPHA_MAX, ALPHA_MIN_FRICTION = 0.62, 0.35
 D, RHO = 1000e-6, 3000.0
+E = 0.9
 
 
 def one_step(tmp: Path, name: str, **overrides):
@@ -64,6 +65,9 @@ def runs(tmp_path_factory):
                          friction_angle_fast=PHI2, friction_i0=I0),
         "mu_i_flat": one_step(tmp, "mu_i_flat", frictional_stress_model="muI",
                               friction_angle_fast=PHI, friction_i0=I0),
+        "mu_i_total": one_step(tmp, "mu_i_total", frictional_stress_model="muI",
+                               friction_angle_fast=PHI2, friction_i0=I0,
+                               friction_pressure="total", restitution=E),
     }
 
 
@@ -77,22 +81,44 @@ def _frictional_cells(runs, *names):
     return cells
 
 
-def test_mu_i_viscosity_is_schaeffer_times_mu_of_i_over_sin_phi(runs):
-    cells = _frictional_cells(runs, "schaeffer", "mu_i")
-    alpha = runs["schaeffer"]("alpha.particles")[cells]
-    solid = ref.Solid(alpha, np.zeros_like(alpha), None, D, RHO, 0.9)
-    pf_by_rho = ref.frictional_pressure_share(
+def _pf_by_rho(alpha: np.ndarray) -> np.ndarray:
+    solid = ref.Solid(alpha, np.zeros_like(alpha), None, D, RHO, E)
+    return ref.frictional_pressure_share(
         [solid], 0, fr=FR, eta=ETA, p=P_EXP, alpha_max=ALPHA_MAX,
         alpha_min_friction=ALPHA_MIN_FRICTION, alpha_delta_min=DELTA_MIN,
         residual_alpha=1e-4) / RHO
+
+
+def _expected_nu(runs, cells, p_by_rho):
+    """mu(I) p/rho / gammaDot, the shear rate recovered from the Schaeffer run."""
     mus, mu2 = np.sin(np.radians(PHI)), np.sin(np.radians(PHI2))
+    alpha = runs["schaeffer"]("alpha.particles")[cells]
+    gamma_dot = _pf_by_rho(alpha) * mus / runs["schaeffer"]("nuFric.particles")[cells]
+    inertial = ref.inertial_number(gamma_dot, D, p_by_rho)
+    return p_by_rho * ref.mu_of_i(inertial, mus, mu2, I0) / gamma_dot
+
+
+def test_mu_i_viscosity_is_schaeffer_times_mu_of_i_over_sin_phi(runs):
+    cells = _frictional_cells(runs, "schaeffer", "mu_i")
+    expected = _expected_nu(runs, cells, _pf_by_rho(runs["schaeffer"]("alpha.particles")[cells]))
     nu_s = runs["schaeffer"]("nuFric.particles")[cells]
-    gamma_dot = pf_by_rho * mus / nu_s
-    inertial = ref.inertial_number(gamma_dot, D, pf_by_rho)
-    expected = pf_by_rho * ref.mu_of_i(inertial, mus, mu2, I0) / gamma_dot
     assert np.max(expected / nu_s) > 1.05, "mu(I) must differ from sin(phi) here"
     worst = np.max(np.abs(runs["mu_i"]("nuFric.particles")[cells] / expected - 1))
     assert worst < 1e-4, f"mu(I) viscosity off by {worst:.2e} relative"
+
+
+def test_mu_i_on_the_total_pressure_adds_the_lun_pressure(runs):
+    """pressure total: p = pf + rho alpha (1 + 2(1+e) alpha g0) Theta."""
+    cells = _frictional_cells(runs, "schaeffer", "mu_i_total")
+    alpha = runs["mu_i_total"]("alpha.particles")[cells]
+    theta = runs["mu_i_total"]("Theta.particles")[cells]
+    # v1912's SinclairJackson, capped at alphaMinFriction
+    g0 = 1.0 / (1.0 - (np.minimum(alpha, ALPHA_MIN_FRICTION) / ALPHA_MAX) ** (1.0 / 3.0))
+    lun_by_rho = alpha * (1 + 2 * (1 + E) * alpha * g0) * theta
+    assert np.max(lun_by_rho / _pf_by_rho(alpha)) > 1e-3, "the Lun pressure must show here"
+    expected = _expected_nu(runs, cells, _pf_by_rho(alpha) + lun_by_rho)
+    worst = np.max(np.abs(runs["mu_i_total"]("nuFric.particles")[cells] / expected - 1))
+    assert worst < 1e-4, f"mu(I) on the total pressure off by {worst:.2e} relative"
 
 
 def test_mu_i_with_equal_angles_is_johnson_jackson_schaeffer(runs):

@@ -36,6 +36,11 @@ def test_every_scene_of_the_table_is_valid():
     ({"fill_definition": "weight"}, "'fill_definition'"),
     ({"restitution": 1.5}, "'restitution'"),
     ({"alpha_initial": 0.7}, "'alpha_initial'"),
+    ({"friction_angle_fast": 20.0}, "'friction_angle_fast'"),
+    ({"friction_i0": 0.0}, "'friction_i0'"),
+    ({"friction_pressure": "kinetic"}, "'friction_pressure'"),
+    ({"friction_pressure": "total", "solver": "reactingMultiphaseEulerFoam"},
+     "'friction_pressure'"),
 ])
 def test_bad_input_names_the_parameter(override, names):
     with pytest.raises(SceneError, match=re.escape(names)):

@@ -25,8 +25,8 @@ Description
     ratio rises from mus at rest to mu2 in fast flow: a rate-strengthening
     friction, where Schaeffer's model (mu = sin(phi) at every rate) is
     rate-independent and ill-posed (Barker et al. 2015, J. Fluid Mech.
-    779:794); the rate dependence damps the stick-slip of a bed held by a
-    rate-independent yield stress.
+    779:794). (In the suite's drum it does not remove the periodic
+    avalanches: README, "Friction and the dynamic angle of repose".)
 
     The functions are cell-wise so that both libraries can use them on
     their own fields.

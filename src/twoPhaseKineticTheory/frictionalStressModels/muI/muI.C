@@ -49,6 +49,60 @@ void Foam::kineticTheoryModels::frictionalStressModels::muI::readCoeffs()
     phi2_ *= degToRad();
 
     I0_.read(muICoeffDict_);
+
+    const word pressure
+    (
+        muICoeffDict_.getOrDefault<word>("pressure", "frictional")
+    );
+    if (pressure != "frictional" && pressure != "total")
+    {
+        FatalIOErrorInFunction(muICoeffDict_)
+            << "pressure " << pressure << " is not one of (frictional total)"
+            << exit(FatalIOError);
+    }
+    totalPressure_ = (pressure == "total");
+
+    if
+    (
+        totalPressure_
+     && dict_.get<word>("granularPressureModel") != "Lun"
+    )
+    {
+        FatalIOErrorInFunction(dict_)
+            << "muI with pressure total computes the Lun granular pressure:"
+            << " it needs granularPressureModel Lun"
+            << exit(FatalIOError);
+    }
+}
+
+
+Foam::tmp<Foam::volScalarField>
+Foam::kineticTheoryModels::frictionalStressModels::muI::pressureByRho
+(
+    const phaseModel& phase,
+    const volScalarField& pfByRho
+) const
+{
+    if (!totalPressure_)
+    {
+        return tmp<volScalarField>(new volScalarField(pfByRho));
+    }
+
+    // Theta and g0 of this step: kineticTheoryModel::correct() updates both
+    // before it asks for the frictional viscosity
+    const fvMesh& mesh = phase.mesh();
+    const volScalarField& Theta = mesh.lookupObject<volScalarField>
+    (
+        IOobject::groupName("Theta", phase.name())
+    );
+    const volScalarField& g0 = mesh.lookupObject<volScalarField>
+    (
+        IOobject::groupName("gs0", phase.name())
+    );
+    const volScalarField& alpha = phase;
+    const scalar e = dict_.get<scalar>("e");
+
+    return pfByRho + alpha*(1.0 + 2.0*(1.0 + e)*alpha*g0)*Theta;
 }
 
 
@@ -63,7 +117,8 @@ Foam::kineticTheoryModels::frictionalStressModels::muI::muI
     muICoeffDict_(dict.subDict(typeName + "Coeffs")),
     phi_("phi", dimless, Zero),
     phi2_("phi2", dimless, Zero),
-    I0_("I0", dimless, Zero)
+    I0_("I0", dimless, Zero),
+    totalPressure_(false)
 {
     readCoeffs();
 }
@@ -103,15 +158,18 @@ Foam::kineticTheoryModels::frictionalStressModels::muI::nu
 
     // pf arrives divided by the particle density (kineticTheoryModel.C),
     // which is what the inertial number needs
+    tmp<volScalarField> tp(pressureByRho(phase, pf));
+    const volScalarField& p = tp();
+
     forAll(D, celli)
     {
         if (alpha[celli] > alphaMinFriction.value())
         {
             const scalar gammaDot = muIRheology::shearRate(D[celli]);
             const scalar I =
-                muIRheology::inertialNumber(gammaDot, d[celli], pf[celli]);
+                muIRheology::inertialNumber(gammaDot, d[celli], p[celli]);
             nuf[celli] =
-                pf[celli]*muIRheology::mu(I, mus, mu2, I0)
+                p[celli]*muIRheology::mu(I, mus, mu2, I0)
                /(gammaDot + 2*SMALL);
         }
     }
@@ -126,7 +184,7 @@ Foam::kineticTheoryModels::frictionalStressModels::muI::nu
             (
                 mag(U.boundaryField()[patchi].snGrad())
             );
-            const scalarField& pfp = pf.boundaryField()[patchi];
+            const scalarField& pp = p.boundaryField()[patchi];
             const scalarField& dp = d.boundaryField()[patchi];
             scalarField& nufp = nufBf[patchi];
 
@@ -134,10 +192,10 @@ Foam::kineticTheoryModels::frictionalStressModels::muI::nu
             {
                 const scalar I = muIRheology::inertialNumber
                 (
-                    gammaDot[facei], dp[facei], pfp[facei]
+                    gammaDot[facei], dp[facei], pp[facei]
                 );
                 nufp[facei] =
-                    pfp[facei]*muIRheology::mu(I, mus, mu2, I0)
+                    pp[facei]*muIRheology::mu(I, mus, mu2, I0)
                    /(gammaDot[facei] + SMALL);
             }
         }

@@ -29,7 +29,17 @@ Description
     multiSolidKineticTheoryModels::frictionalStressModels::muI.
 
     Coefficients: the JohnsonJacksonSchaefferCoeffs (Fr, eta, p, phi,
-    alphaDeltaMin) and, in muICoeffs, phi2 [deg] and I0.
+    alphaDeltaMin) and, in muICoeffs, phi2 [deg], I0 and the optional
+    "pressure" the friction acts on:
+
+    - frictional (default): pf, as above;
+    - total: pf + Ps, with Ps = rho alpha (1 + 2(1 + e) alpha g0) Theta the
+      kinetic-collisional pressure (Lun et al. 1984, the granularPressureModel
+      Lun it requires). Where the kinetic theory carries part of the load,
+      as in a sheared surface layer, the frictional pressure alone drops and
+      with it the friction; with the total pressure the stress ratio stays
+      at mu(I) however the load is shared (an added viscosity on top of the
+      kinetic one, where alpha > alphaMinFriction).
 
 SourceFiles
     muI.C
@@ -72,9 +82,19 @@ class muI
         //- Inertial number where mu is half-way from sin(phi) to sin(phi2)
         dimensionedScalar I0_;
 
+        //- Whether the friction acts on pf + Ps rather than pf
+        bool totalPressure_;
+
 
         //- Read the coefficients
         void readCoeffs();
+
+        //- The pressure the friction acts on, over the particle density
+        tmp<volScalarField> pressureByRho
+        (
+            const phaseModel& phase,
+            const volScalarField& pfByRho
+        ) const;
 
 
 public:
