@@ -27,6 +27,8 @@ from typing import Callable
 
 from foamlib import FoamFile
 
+from postprocess.io import live_driver_pid
+
 _TIME = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 _DT = re.compile(r"^deltaT = ([0-9.eE+-]+)")
 _SOLVING = re.compile(r"Solving for ([A-Za-z0-9_.:()]+), Initial residual = ([^,]+), "
@@ -334,6 +336,11 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
 
     case = Path(case).resolve()
     scene = read_scene(case)
+    driver = live_driver_pid(case)
+    if driver is not None and driver != os.getpid():
+        # two drivers on one case would write the same times and logs
+        raise RunError(f"{case} is being run by process {driver}"
+                       " (postProcessing/run_status.json): stop it or wait for it")
     if not (case / "constant" / "polyMesh" / "owner").exists():
         raise RunError(f"{case} has no mesh: run its Allrun (or Allrun -mesh) first")
     if not (case / "0").is_dir():

@@ -118,6 +118,27 @@ def read_plane_mesh(case: Path, patch: str = "back") -> PlaneMesh:
                      wall_points=wall_points)
 
 
+def live_driver_pid(case: Path | str) -> int | None:
+    """The process of a live ``drum-case run`` of a case, else None.
+
+    Read from ``postProcessing/run_status.json``; a driver that died leaves
+    "running" behind, so the process must also exist.
+    """
+    status = Path(case) / "postProcessing" / "run_status.json"
+    try:
+        record = json.loads(status.read_text())
+        pid = int(record.get("pid", 0))
+    except (OSError, ValueError, TypeError):
+        return None
+    if record.get("status") != "running" or pid <= 0:
+        return None
+    try:
+        os.kill(pid, 0)
+    except OSError:
+        return None
+    return pid
+
+
 class DrumCase:
     """A generated drum case on disk: its scene, mesh, times and fields."""
 
@@ -176,18 +197,7 @@ class DrumCase:
 
     def is_running(self) -> bool:
         """Whether ``drum-case run`` reports the case as running."""
-        status = self.path / "postProcessing" / "run_status.json"
-        try:
-            record = json.loads(status.read_text())
-        except (OSError, ValueError):
-            return False
-        if record.get("status") != "running":
-            return False
-        try:                       # a driver that died leaves "running" behind
-            os.kill(int(record.get("pid", 0)), 0)
-        except (OSError, ValueError):
-            return False
-        return int(record.get("pid", 0)) > 0
+        return live_driver_pid(self.path) is not None
 
     def _time_dir(self, time: float) -> Path:
         names = getattr(self, "_time_names", None)

@@ -139,3 +139,29 @@ def test_a_case_from_an_older_table_is_noted():
     (note,) = table_differences(replace(scene, buoyancy_reference="mixture"))
     assert "buoyancy_reference (case 'mixture', table 'air')" in note
     assert table_differences(replace(scene, name="not_in_the_table")) == []
+
+
+def test_a_second_driver_on_a_running_case_is_refused(tmp_path):
+    import json
+    import subprocess
+
+    import pytest
+
+    from cases.generate import generate
+    from cases.run import RunError, run_case
+    from cases.scene import load_scene
+
+    case = generate(load_scene("monodisperse", cells=1400), tmp_path / "busy")
+    (case / "postProcessing").mkdir(exist_ok=True)
+    status = case / "postProcessing" / "run_status.json"
+    other = subprocess.Popen(["sleep", "30"])
+    try:
+        status.write_text(json.dumps({"status": "running", "pid": other.pid}))
+        with pytest.raises(RunError, match=f"being run by process {other.pid}"):
+            run_case(case)
+    finally:
+        other.kill()
+        other.wait()
+    # a driver that died leaves "running" behind: not a live driver any more
+    with pytest.raises(RunError, match="no mesh"):
+        run_case(case)
