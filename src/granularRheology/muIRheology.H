@@ -28,16 +28,15 @@ Description
     779:794). (In the suite's drum it does not remove the periodic
     avalanches: README, "Friction and the dynamic angle of repose".)
 
-    The functions are cell-wise so that both libraries can use them on
-    their own fields.
+    The viscosity function serves both libraries' muI models, on their own
+    fields.
 
 \*---------------------------------------------------------------------------*/
 
 #ifndef muIRheology_H
 #define muIRheology_H
 
-#include "scalar.H"
-#include "symmTensor.H"
+#include "volFields.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -75,6 +74,70 @@ inline scalar mu
 )
 {
     return mus + (mu2 - mus)*I/(I0 + I);
+}
+
+//- Frictional kinematic viscosity nu = pShare/rho mu(I)/gammaDot where the
+//  solids fraction alphas exceeds alphaMinFriction (zero elsewhere), and on
+//  walls with the shear rate of the velocity's normal gradient.
+//  pShareByRho: the phase's share of the pressure the friction acts on;
+//  pByRho: the pressure that sets the inertial number; both over rho_p.
+inline tmp<volScalarField> viscosity
+(
+    const word& name,
+    const volScalarField& alphas,
+    const scalar alphaMinFriction,
+    const volScalarField& pShareByRho,
+    const volScalarField& pByRho,
+    const volScalarField& d,
+    const volSymmTensorField& D,
+    const volVectorField& U,
+    const scalar mus,
+    const scalar mu2,
+    const scalar I0
+)
+{
+    tmp<volScalarField> tnu
+    (
+        volScalarField::New(name, U.mesh(), dimensionedScalar(dimViscosity, Zero))
+    );
+    volScalarField& nuf = tnu.ref();
+
+    forAll(D, celli)
+    {
+        if (alphas[celli] > alphaMinFriction)
+        {
+            const scalar gammaDot = shearRate(D[celli]);
+            const scalar I = inertialNumber(gammaDot, d[celli], pByRho[celli]);
+            // 2 SMALL: the Schaeffer models' sqrt(II_D') + SMALL
+            nuf[celli] =
+                pShareByRho[celli]*mu(I, mus, mu2, I0)/(gammaDot + 2*SMALL);
+        }
+    }
+
+    volScalarField::Boundary& nufBf = nuf.boundaryFieldRef();
+    forAll(nufBf, patchi)
+    {
+        if (!nufBf[patchi].coupled())
+        {
+            const scalarField gammaDot(mag(U.boundaryField()[patchi].snGrad()));
+            const scalarField& pSharep = pShareByRho.boundaryField()[patchi];
+            const scalarField& pp = pByRho.boundaryField()[patchi];
+            const scalarField& dp = d.boundaryField()[patchi];
+            scalarField& nufp = nufBf[patchi];
+
+            forAll(nufp, facei)
+            {
+                const scalar I =
+                    inertialNumber(gammaDot[facei], dp[facei], pp[facei]);
+                nufp[facei] =
+                    pSharep[facei]*mu(I, mus, mu2, I0)/(gammaDot[facei] + SMALL);
+            }
+        }
+    }
+
+    nuf.correctBoundaryConditions();
+
+    return tnu;
 }
 
 } // End namespace muIRheology

@@ -68,67 +68,20 @@ Foam::multiSolidKineticTheoryModels::frictionalStressModels::muI::nu
     const volVectorField& U
 ) const
 {
-    tmp<volScalarField> tnu
+    return muIRheology::viscosity
     (
-        volScalarField::New
-        (
-            "muI:nu",
-            U.mesh(),
-            dimensionedScalar(dimViscosity, Zero)
-        )
+        "muI:nu",
+        alphas,
+        alphaMinFriction.value(),
+        pfByRho,
+        pByRho,
+        d,
+        D,
+        U,
+        sin(phi_.value()),
+        sin(phi2_.value()),
+        I0_.value()
     );
-    volScalarField& nuf = tnu.ref();
-
-    const scalar mus = sin(phi_.value());
-    const scalar mu2 = sin(phi2_.value());
-    const scalar I0 = I0_.value();
-
-    forAll(D, celli)
-    {
-        if (alphas[celli] > alphaMinFriction.value())
-        {
-            const scalar gammaDot = muIRheology::shearRate(D[celli]);
-            const scalar I = muIRheology::inertialNumber
-            (
-                gammaDot, d[celli], pByRho[celli]
-            );
-            nuf[celli] =
-                pfByRho[celli]*muIRheology::mu(I, mus, mu2, I0)
-               /(gammaDot + 2*SMALL);
-        }
-    }
-
-    // On walls, the shear rate from the normal gradient of the velocity
-    volScalarField::Boundary& nufBf = nuf.boundaryFieldRef();
-    forAll(nufBf, patchi)
-    {
-        if (!nufBf[patchi].coupled())
-        {
-            const scalarField gammaDot
-            (
-                mag(U.boundaryField()[patchi].snGrad())
-            );
-            const scalarField& pfByRhop = pfByRho.boundaryField()[patchi];
-            const scalarField& pByRhop = pByRho.boundaryField()[patchi];
-            const scalarField& dp = d.boundaryField()[patchi];
-            scalarField& nufp = nufBf[patchi];
-
-            forAll(nufp, facei)
-            {
-                const scalar I = muIRheology::inertialNumber
-                (
-                    gammaDot[facei], dp[facei], pByRhop[facei]
-                );
-                nufp[facei] =
-                    pfByRhop[facei]*muIRheology::mu(I, mus, mu2, I0)
-                   /(gammaDot[facei] + SMALL);
-            }
-        }
-    }
-
-    nuf.correctBoundaryConditions();
-
-    return tnu;
 }
 
 

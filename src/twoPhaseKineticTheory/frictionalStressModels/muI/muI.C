@@ -136,74 +136,26 @@ Foam::kineticTheoryModels::frictionalStressModels::muI::nu
     const volSymmTensorField& D
 ) const
 {
-    const volScalarField& alpha = phase;
-    const volVectorField& U = phase.U();
     tmp<volScalarField> td(phase.d());
-    const volScalarField& d = td();
-
-    tmp<volScalarField> tnu
-    (
-        volScalarField::New
-        (
-            "muI:nu",
-            phase.mesh(),
-            dimensionedScalar(dimViscosity, Zero)
-        )
-    );
-    volScalarField& nuf = tnu.ref();
-
-    const scalar mus = sin(phi_.value());
-    const scalar mu2 = sin(phi2_.value());
-    const scalar I0 = I0_.value();
 
     // pf arrives divided by the particle density (kineticTheoryModel.C),
     // which is what the inertial number needs
     tmp<volScalarField> tp(pressureByRho(phase, pf));
-    const volScalarField& p = tp();
 
-    forAll(D, celli)
-    {
-        if (alpha[celli] > alphaMinFriction.value())
-        {
-            const scalar gammaDot = muIRheology::shearRate(D[celli]);
-            const scalar I =
-                muIRheology::inertialNumber(gammaDot, d[celli], p[celli]);
-            nuf[celli] =
-                p[celli]*muIRheology::mu(I, mus, mu2, I0)
-               /(gammaDot + 2*SMALL);
-        }
-    }
-
-    // On walls, the shear rate from the normal gradient of the velocity
-    volScalarField::Boundary& nufBf = nuf.boundaryFieldRef();
-    forAll(nufBf, patchi)
-    {
-        if (!nufBf[patchi].coupled())
-        {
-            const scalarField gammaDot
-            (
-                mag(U.boundaryField()[patchi].snGrad())
-            );
-            const scalarField& pp = p.boundaryField()[patchi];
-            const scalarField& dp = d.boundaryField()[patchi];
-            scalarField& nufp = nufBf[patchi];
-
-            forAll(nufp, facei)
-            {
-                const scalar I = muIRheology::inertialNumber
-                (
-                    gammaDot[facei], dp[facei], pp[facei]
-                );
-                nufp[facei] =
-                    pp[facei]*muIRheology::mu(I, mus, mu2, I0)
-                   /(gammaDot[facei] + SMALL);
-            }
-        }
-    }
-
-    nuf.correctBoundaryConditions();
-
-    return tnu;
+    return muIRheology::viscosity
+    (
+        "muI:nu",
+        phase,
+        alphaMinFriction.value(),
+        tp(),
+        tp(),
+        td(),
+        D,
+        phase.U(),
+        sin(phi_.value()),
+        sin(phi2_.value()),
+        I0_.value()
+    );
 }
 
 
