@@ -424,7 +424,8 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
             raise KeyboardInterrupt
         previous_handlers = {sig: signal.signal(sig, _forward)
                              for sig in (signal.SIGTERM, signal.SIGHUP)}
-        dt = math.nan
+        # a fixed-step run prints no "deltaT =" line: the scene's step then
+        dt = math.nan if scene.adjust_time_step else scene.delta_t
         try:
             assert proc.stdout is not None
             for line in proc.stdout:
