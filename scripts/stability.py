@@ -16,7 +16,7 @@ every case runs in CI (tests/test_stability.py).
 Usage::
 
     python scripts/stability.py [--sim-time 0.3 | --revolutions 2] [--only NAME ...]
-        [-o docs/results/stability.csv] [--workdir run/stability]
+        [--cells 1400] [-o docs/results/stability.csv] [--workdir run/stability]
 """
 
 from __future__ import annotations
@@ -70,6 +70,13 @@ HARD_CASES: dict[str, dict] = {
     "bidisperse: restitution 0.7": {"scene": _SIZE, "restitution": 0.7},
     "bidisperse: restitution 0.99": {"scene": _SIZE, "restitution": 0.99},
     "bidisperse: 700 cells": {"scene": _SIZE, "cells": 700},
+    # the algebraic granular temperature (the speed study's model-level
+    # variant, which diverged at the default step on the default mesh)
+    "bidisperse: equilibrium Theta": {"scene": _SIZE, "equilibrium": True},
+    "bidisperse: equilibrium Theta, fixed dt 1e-3": {
+        "scene": _SIZE, "equilibrium": True, "adjust_time_step": False, "delta_t": 1e-3},
+    "bidisperse: equilibrium Theta, fixed dt 5e-4": {
+        "scene": _SIZE, "equilibrium": True, "adjust_time_step": False, "delta_t": 5e-4},
 }
 
 THETA_CAP = 100.0
@@ -142,6 +149,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sim-time", type=float, default=0.3)
     parser.add_argument("--revolutions", type=float, help="run this many revolutions instead")
     parser.add_argument("--only", nargs="*")
+    parser.add_argument("--cells", type=int, default=1400,
+                        help="target cell count of every case (a case's own 'cells' wins)")
     parser.add_argument("-o", "--output", type=Path)
     parser.add_argument("--workdir", type=Path,
                         help="keep the cases here (default: a temporary folder); a stopped"
@@ -163,7 +172,7 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             rpm = HARD_CASES[name].get("rpm", 2.0)
             sim = args.revolutions * 60.0 / rpm if args.revolutions else args.sim_time
-            row = run_hard_case(name, sim, workdir)
+            row = run_hard_case(name, sim, workdir, cells=args.cells)
             rows.append(row)
             print(" | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row.values()),
                   flush=True)
