@@ -156,6 +156,41 @@ def _diagnose(line: str, last_time: float) -> str | None:
     return None
 
 
+_FRACTION_N = re.compile(r"^(\w+) fraction, min, max = \S+ (\S+) (\S+)")
+_FRACTION_2 = re.compile(r"Min\((alpha\.\w+)\) = (\S+)\s+Max\(alpha\.\w+\) = (\S+)")
+
+
+def _crash_context(tail: list[str]) -> str:
+    """What the log says before a crash: fractions out of [0, 1], last field solved.
+
+    A floating-point exception names no field; the solver's own bounds
+    report (``<phase> fraction, min, max`` of the N-phase solver,
+    ``Min(alpha.<phase>)`` of twoPhaseEulerFoam) and the last ``Solving
+    for`` line do.
+    """
+    bounds: dict[str, tuple[float, float]] = {}
+    solved = None
+    for line in tail:
+        m = _FRACTION_N.search(line)
+        name = f"alpha.{m.group(1)}" if m else None
+        if not m:
+            m = _FRACTION_2.search(line)
+            name = m.group(1) if m else None
+        if m:
+            try:
+                bounds[name] = (float(m.group(2)), float(m.group(3)))
+            except ValueError:
+                bounds[name] = (math.nan, math.nan)
+        m = _SOLVING.search(line)
+        if m:
+            solved = m.group(1)
+    parts = [f"{n} left [0, 1] (min {lo:.3g}, max {hi:.3g})" for n, (lo, hi) in bounds.items()
+             if not (-0.01 <= lo and hi <= 1.01)]
+    if solved:
+        parts.append(f"last field solved: {solved}")
+    return "; ".join(parts)
+
+
 def _read_reason(stream, log, max_lines: int = 40) -> str:
     """The first lines of a fatal error's text, copied to the log as read."""
     reason: list[str] = []
@@ -446,7 +481,13 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                     dt = float(m.group(1))
                 problem = _diagnose(line, status.sim_time)
                 if problem:
-                    if "FOAM FATAL" in line:
+                    if "sigFpe" in line or "sigSegv" in line:
+                        kind = ("floating-point exception" if "sigFpe" in line
+                                else "segmentation fault")
+                        problem = (f"{kind} at t = {status.sim_time:g} s"
+                                   + (": " + _crash_context(tail) if _crash_context(tail)
+                                      else ""))
+                    elif "FOAM FATAL" in line:
                         # The solver prints its reason after this line and
                         # exits by itself: keep the reason, for the message.
                         problem += " " + _read_reason(proc.stdout, log)

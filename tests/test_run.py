@@ -29,6 +29,24 @@ def test_divergence_markers_name_the_field_and_time():
     assert _diagnose("smoothSolver:  Solving for Ux, Initial residual = 0.1, Final residual = 1e-6", 1) is None
 
 
+def test_a_crash_names_the_fractions_out_of_bounds_and_the_last_field():
+    from cases.run import _crash_context
+
+    tail = ["MULES: Solving for alpha.large",
+            "air fraction, min, max = 0.94 -5.78 7.75",
+            "small fraction, min, max = 0.026 1e-30 0.27",
+            "DILUPBiCGStab:  Solving for e.small, Initial residual = 0.7, Final residual = 2e-7,"
+            " No Iterations 8",
+            "#1  Foam::sigFpe::sigHandler(int) at ??"]
+    text = _crash_context(tail)
+    assert "alpha.air left [0, 1] (min -5.78, max 7.75)" in text
+    assert "alpha.small" not in text
+    assert text.endswith("last field solved: e.small")
+    two_phase = ["alpha.particles volume fraction = 0.05  Min(alpha.particles) = -0.2"
+                 "  Max(alpha.particles) = 0.61"]
+    assert "alpha.particles left [0, 1] (min -0.2" in _crash_context(two_phase)
+
+
 def test_debian_solver_binary_is_refused(monkeypatch, tmp_path):
     import pytest
 
