@@ -137,7 +137,11 @@ class Scene:
     #: ... but not before this many revolutions: a well-mixed start keeps
     #: Lacey near 1 until segregation sets in, which is "steady" too early
     min_revolutions: float = 5.0
-    delta_t: float = 1e-3
+    #: the fixed step, or with adjust_time_step the first one: the solvers
+    #: grow the step by at most 20 % a step, so 1e-4 s lets the start of a
+    #: packed bed be resolved (from 1e-3 s, a bed packed at alphaMax threw
+    #: its first steps to Courant 6.7 and gained 0.14 % mass; stability table)
+    delta_t: float = 1e-4
     adjust_time_step: bool = True
     max_co: float = 1.0
     max_delta_t: float = 5e-3

@@ -97,8 +97,10 @@ MAP_TOL = 0.05
 
 def variant_scene(name: str, horizon: float, write_interval: float):
     """The scene of variant ``name``."""
+    # every variant of the table started at dt 1e-3 s (the scenes' first
+    # step before it became 1e-4 s): kept, so that they stay comparable
     return load_scene(SCENE, end_time=horizon, write_interval=write_interval,
-                      stop_when_steady=False, **VARIANTS[name])
+                      stop_when_steady=False, **{"delta_t": 1e-3, **VARIANTS[name]})
 
 
 def _run(args: tuple[str, str, float]) -> tuple[str, int]:
