@@ -260,7 +260,7 @@ def plot(rows: list[dict], path: Path, reference: str = REFERENCE) -> Path:
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
-    fig.suptitle(f"size scene: speed against error (reference: {reference})")
+    fig.suptitle(f"size scene: speed against error (measured against {reference!r})")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
