@@ -1,0 +1,33 @@
+"""The benchmark scripts run and report what they measured (no timing asserted)."""
+
+from __future__ import annotations
+
+import csv
+
+import pytest
+
+from conftest import requires_openfoam
+
+pytestmark = [requires_openfoam, pytest.mark.openfoam]
+
+
+def test_bench_scaling_reports_every_cell_and_rank_count(tmp_path, capsys):
+    from bench_scaling import main
+
+    out = tmp_path / "scaling.csv"
+    assert main(["--scene", "monodisperse", "--cells", "700", "1400", "--ranks", "1", "2",
+                 "--dt", "1e-3", "--sim-time", "0.003", "-o", str(out)]) == 0
+    rows = list(csv.DictReader(open(out)))
+    assert [(int(r["ranks"])) for r in rows] == [1, 2, 1, 2]
+    assert all(r["status"] == "finished" and int(r["steps"]) == 3 for r in rows)
+    assert rows[0]["cells"] != rows[2]["cells"]      # two meshes
+    assert all(float(r["wall_s_per_step"]) > 0 for r in rows)
+    assert rows[0]["speed_up"] in ("", "None") and float(rows[1]["speed_up"]) > 0
+    assert "speed-up" in capsys.readouterr().out
+
+
+def test_bench_scaling_refuses_a_bad_count():
+    from bench_scaling import main
+
+    with pytest.raises(SystemExit):
+        main(["--cells", "0"])
