@@ -150,6 +150,8 @@ class Scene:
     n_outer_correctors: int = 3
     n_correctors: int = 1
     n_alpha_subcycles: int = 2
+    #: written to PIMPLE, but neither v1912 multiphase Euler solver reads it
+    #: (the speed study measured bit-identical fields): no effect
     momentum_predictor: bool = False
     face_momentum: bool = False
     partial_elimination: bool = False

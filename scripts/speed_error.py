@@ -83,6 +83,8 @@ VARIANTS: dict[str, dict] = {
                "theta_scheme": "upwind"},
     "maxCo 0.5": {"max_co": 0.5},
     "maxCo 0.25": {"max_co": 0.25},
+    # (a no-op in reactingMultiphaseEulerFoam, whose v1912 sources never read
+    # momentumPredictor: measured bit-identical to the default; kept as the proof)
     "momentum predictor": {"momentum_predictor": True},
     "1 outer corrector": {"n_outer_correctors": 1},
     "alphaMinFriction 0.5": {"alpha_min_friction": 0.5},
