@@ -162,7 +162,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.output and args.workdir and args.output.exists():
         import csv
 
-        done = {r["case"]: r for r in csv.DictReader(open(args.output))}
+        # an interrupted case resumes; finished and diverged ones are results
+        done = {r["case"]: r for r in csv.DictReader(open(args.output))
+                if r["status"] != "interrupted"}
     rows = [done[n] for n in names if n in done]
     with tempfile.TemporaryDirectory(prefix="stability_") as tmp:
         workdir = args.workdir or Path(tmp)

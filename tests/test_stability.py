@@ -32,3 +32,22 @@ def test_hard_case_short_run(name, tmp_path, coarse_case):
     assert math.isfinite(row["mass_drift"])
     if name not in KNOWN_MASS_DRIFT:
         assert row["mass_ok"], f"mass drift {row['mass_drift']:.2e}"
+
+
+def test_a_rerun_resumes_interrupted_cases_and_skips_the_others(tmp_path, monkeypatch):
+    import stability
+    from postprocess.tables import write_table
+
+    out = tmp_path / "table.csv"
+    write_table(out, [{"case": "10 rpm", "status": "finished", "healthy": "True"},
+                      {"case": "30 rpm", "status": "interrupted", "healthy": "False"}])
+    ran = []
+
+    def fake_run(name, sim_time, workdir, cells=1400):
+        ran.append(name)
+        return {"case": name, "status": "finished", "healthy": True}
+
+    monkeypatch.setattr(stability, "run_hard_case", fake_run)
+    stability.main(["--only", "10 rpm", "30 rpm", "--workdir", str(tmp_path / "w"),
+                    "-o", str(out)])
+    assert ran == ["30 rpm"]
