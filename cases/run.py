@@ -484,9 +484,9 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                     if "sigFpe" in line or "sigSegv" in line:
                         kind = ("floating-point exception" if "sigFpe" in line
                                 else "segmentation fault")
+                        context = _crash_context(tail)
                         problem = (f"{kind} at t = {status.sim_time:g} s"
-                                   + (": " + _crash_context(tail) if _crash_context(tail)
-                                      else ""))
+                                   + (f": {context}" if context else ""))
                     elif "FOAM FATAL" in line:
                         # The solver prints its reason after this line and
                         # exits by itself: keep the reason, for the message.

@@ -30,6 +30,10 @@ from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
 from postprocess.report import report
 
+#: the mu(I) friction of src/, and its most-used coefficients
+_MU_I = {"frictional_stress_model": "muI"}
+_MU_I_36_60 = {**_MU_I, "friction_angle": 36.0, "friction_angle_fast": 60.0, "friction_i0": 0.1}
+
 #: name -> scene overrides (on top of the scene table's values)
 VARIANTS: dict[str, dict] = {
     "stock friction (28.5 deg, 0.5)": {"friction_angle": 28.5, "alpha_min_friction": 0.5},
@@ -48,25 +52,18 @@ VARIANTS: dict[str, dict] = {
     "air-referenced p_rgh, friction from 0.25": {"buoyancy_reference": "air",
                                                  "alpha_min_friction": 0.25},
     # rate-dependent friction (src/: muI): sin(phi) at rest, sin(phi2) in fast flow
-    "mu(I) 40-60 deg, I0 0.279": {"frictional_stress_model": "muI", "friction_angle": 40.0,
+    "mu(I) 40-60 deg, I0 0.279": {**_MU_I, "friction_angle": 40.0,
                                   "friction_angle_fast": 60.0, "friction_i0": 0.279},
-    "mu(I) 36-60 deg, I0 0.1": {"frictional_stress_model": "muI", "friction_angle": 36.0,
-                                "friction_angle_fast": 60.0, "friction_i0": 0.1},
+    "mu(I) 36-60 deg, I0 0.1": _MU_I_36_60,
     # ... with a denser flowing layer: more collisional dissipation, or
     # friction from a lower solids fraction
-    "mu(I) 36-60 deg, I0 0.1, restitution 0.7": {
-        "frictional_stress_model": "muI", "friction_angle": 36.0, "friction_angle_fast": 60.0,
-        "friction_i0": 0.1, "restitution": 0.7},
+    "mu(I) 36-60 deg, I0 0.1, restitution 0.7": {**_MU_I_36_60, "restitution": 0.7},
     # ... acting on the frictional plus the kinetic-collisional pressure
-    "mu(I) 36-60 deg, I0 0.1, total pressure": {
-        "frictional_stress_model": "muI", "friction_angle": 36.0, "friction_angle_fast": 60.0,
-        "friction_i0": 0.1, "friction_pressure": "total"},
+    "mu(I) 36-60 deg, I0 0.1, total pressure": {**_MU_I_36_60, "friction_pressure": "total"},
     "mu(I) 30-50 deg, I0 0.1, total pressure": {
-        "frictional_stress_model": "muI", "friction_angle": 30.0, "friction_angle_fast": 50.0,
-        "friction_i0": 0.1, "friction_pressure": "total"},
-    "mu(I) 36-60 deg, I0 0.1, friction from 0.2": {
-        "frictional_stress_model": "muI", "friction_angle": 36.0, "friction_angle_fast": 60.0,
-        "friction_i0": 0.1, "alpha_min_friction": 0.2},
+        **_MU_I_36_60, "friction_angle": 30.0, "friction_angle_fast": 50.0,
+        "friction_pressure": "total"},
+    "mu(I) 36-60 deg, I0 0.1, friction from 0.2": {**_MU_I_36_60, "alpha_min_friction": 0.2},
 }
 
 
