@@ -64,6 +64,12 @@ VARIANTS: dict[str, dict] = {
         **_MU_I_36_60, "friction_angle": 30.0, "friction_angle_fast": 50.0,
         "friction_pressure": "total"},
     "mu(I) 36-60 deg, I0 0.1, friction from 0.2": {**_MU_I_36_60, "alpha_min_friction": 0.2},
+    # the other candidates: the face-momentum formulation (less
+    # staggering of phase pressure and drag at the bed surface), and a
+    # frictional pressure ten times stiffer (the bed holds its load nearer
+    # alphaMinFriction, so a dilation unloads less of it)
+    "face momentum": {"face_momentum": True},
+    "frictional Fr 0.5": {"friction_fr": 0.5},
 }
 
 

@@ -7,6 +7,7 @@ import sys
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -58,6 +59,40 @@ def box_case(tmp: Path, name: str, *, nx: int, ny: int, length: float, height: f
     run(["blockMesh"], case, "blockMesh")
     run(["cp", "-r", "0.orig", "0"], case, "cp")
     return case
+
+
+def one_step_box(tmp: Path, name: str, fields: dict, *, n: int, scene_name: str,
+                 write_objects: list[str] | None = None, **overrides):
+    """A ``n`` x ``n`` box of a scene after one 1e-10 s step from prescribed fields.
+
+    ``fields`` maps a field name of ``0/`` to its internal values; the
+    closures evaluated from them are then in the written time, at full
+    precision, along with ``write_objects`` (registered fields the solver
+    does not write itself). Returns a reader ``field(name) -> ndarray``.
+    """
+    from foamlib import FoamFieldFile, FoamFile
+
+    case = box_case(tmp, name, nx=n, ny=n, length=0.05, height=0.05, scene_name=scene_name,
+                    write_format="ascii", n_outer_correctors=1, adjust_time_step=False,
+                    delta_t=1e-10, end_time=1e-10, write_interval=1e-10, **overrides)
+    for field, values in fields.items():
+        with FoamFieldFile(case / "0" / field) as f:
+            f.internal_field = values
+    with FoamFile(case / "system" / "controlDict") as cd:
+        cd["writeControl"] = "timeStep"
+        cd["writeInterval"] = 1
+        cd["writePrecision"] = 15
+        solver = cd["application"]
+        if write_objects:
+            cd["functions"]["closures"] = {
+                "type": "writeObjects", "libs": ["utilityFunctionObjects"],
+                "objects": write_objects, "writeOption": "anyWrite", "writeControl": "writeTime"}
+    run([solver], case, solver)
+    times = [d for d in case.iterdir()
+             if d.is_dir() and d.name[0].isdigit() and d.name not in ("0", "0.orig")]
+    assert times, f"{solver} wrote no time in {case}"
+    last = max(times, key=lambda d: float(d.name))
+    return lambda field: np.asarray(FoamFieldFile(last / field).internal_field, dtype=float)
 
 
 @pytest.fixture(scope="session")

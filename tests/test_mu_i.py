@@ -14,10 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from foamlib import FoamFieldFile, FoamFile
 
 import ktgf_reference as ref
-from conftest import box_case, requires_openfoam, run
+from conftest import one_step_box, requires_openfoam
 
 pytestmark = requires_openfoam
 
@@ -31,29 +30,17 @@ E = 0.9
 
 def one_step(tmp: Path, name: str, **overrides):
     """The box after one 1e-10 s step; returns a reader of its fields."""
-    case = box_case(tmp, name, nx=N, ny=N, length=0.05, height=0.05,
-                    scene_name="monodisperse", alpha_max=ALPHA_MAX,
-                    alpha_min_friction=ALPHA_MIN_FRICTION, friction_fr=FR, friction_eta=ETA,
-                    friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN, friction_angle=PHI,
-                    write_format="ascii", n_outer_correctors=1, adjust_time_step=False,
-                    delta_t=1e-10, end_time=1e-10, write_interval=1e-10, **overrides)
     rng = np.random.default_rng(11)
     n = N * N
     alpha = np.linspace(0.30, 0.60, n)  # below and above alphaMinFriction
     u = rng.uniform(-0.2, 0.2, (n, 3))
     u[:, 2] = 0.0
-    for field, values in (("alpha.particles", alpha), ("alpha.air", 1 - alpha),
-                          ("U.particles", u), ("Theta.particles", rng.uniform(1e-4, 1e-2, n))):
-        with FoamFieldFile(case / "0" / field) as f:
-            f.internal_field = values
-    with FoamFile(case / "system" / "controlDict") as cd:
-        cd["writeControl"] = "timeStep"
-        cd["writeInterval"] = 1
-        cd["writePrecision"] = 15
-    run(["twoPhaseEulerFoam"], case, "twoPhaseEulerFoam")
-    t = max((d for d in case.iterdir() if d.is_dir() and d.name[0].isdigit()
-             and d.name not in ("0", "0.orig")), key=lambda d: float(d.name))
-    return lambda field: np.asarray(FoamFieldFile(t / field).internal_field, dtype=float)
+    fields = {"alpha.particles": alpha, "alpha.air": 1 - alpha, "U.particles": u,
+              "Theta.particles": rng.uniform(1e-4, 1e-2, n)}
+    return one_step_box(tmp, name, fields, n=N, scene_name="monodisperse", alpha_max=ALPHA_MAX,
+                        alpha_min_friction=ALPHA_MIN_FRICTION, friction_fr=FR, friction_eta=ETA,
+                        friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
+                        friction_angle=PHI, **overrides)
 
 
 @pytest.fixture(scope="module")

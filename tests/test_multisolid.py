@@ -15,10 +15,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from foamlib import FoamFile, FoamFieldFile
+from foamlib import FoamFieldFile
 
 import ktgf_reference as ref
-from conftest import box_case, requires_openfoam, run
+from conftest import box_case, one_step_box, requires_openfoam, run
 
 pytestmark = requires_openfoam
 
@@ -37,47 +37,28 @@ FRICTION_CFR = 0.1
 
 
 def closure_run(tmp: Path, name: str, **overrides):
-    """One 1e-10 s step from prescribed fields; returns (case, solids, field)."""
-    # Different densities, so that a denominator with rho_l twice shows.
-    case = box_case(
-        tmp, name, nx=N, ny=N, length=0.05, height=0.05,
-        phases=[{"name": "small", "diameter": 175e-6, "density": 1760.0, "fraction": 0.5},
-                {"name": "large", "diameter": 1000e-6, "density": 3000.0, "fraction": 0.5}],
-        restitution=E, alpha_max=ALPHA_MAX, alpha_min_friction=ALPHA_MIN_FRICTION,
-        friction_fr=FR, friction_eta=ETA, friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
-        solid_friction_coefficient=FRICTION_CFR, write_format="ascii", n_outer_correctors=1,
-        adjust_time_step=False, delta_t=1e-10, end_time=1e-10, write_interval=1e-10,
-        **overrides)
+    """One 1e-10 s step from prescribed fields; returns (solids, field)."""
     n = N * N
     rng = np.random.default_rng(7)
     # Total solids from dilute to past alphaMinFriction; compositions 10-90 %.
     total = np.linspace(0.02, 0.60, n)
     share = rng.uniform(0.1, 0.9, n)
     a_small, a_large = total * share, total * (1 - share)
-    theta_small, theta_large = rng.uniform(1e-4, 1e-2, n), rng.uniform(1e-4, 1e-2, n)
     u_small, u_large = rng.uniform(-0.2, 0.2, (n, 3)), rng.uniform(-0.2, 0.2, (n, 3))
     u_small[:, 2] = u_large[:, 2] = 0.0
-    for name, v in (("alpha.small", a_small), ("alpha.large", a_large),
-                    ("alpha.air", 1 - a_small - a_large), ("Theta.small", theta_small),
-                    ("Theta.large", theta_large), ("U.small", u_small), ("U.large", u_large)):
-        _write(case, name, v)
-    with FoamFile(case / "system" / "controlDict") as cd:
-        cd["writeControl"] = "timeStep"
-        cd["writeInterval"] = 1
-        cd["writePrecision"] = 15
-        cd["functions"]["closures"] = {
-            "type": "writeObjects", "libs": ["utilityFunctionObjects"],
-            "objects": [f"{q}.{p}" for q in ("gs0", "Ps", "pf", "lambda", "kappa")
-                        for p in ("small", "large")] + ["Kd.smallAndLarge"],
-            "writeOption": "anyWrite", "writeControl": "writeTime"}
-    run(["reactingMultiphaseEulerFoam"], case, "reactingMultiphaseEulerFoam")
-    times = sorted((d for d in case.iterdir() if d.is_dir() and d.name not in ("0", "0.orig")
-                    and d.name[0].isdigit()), key=lambda d: float(d.name))
-    assert times, "the solver wrote no time"
-    t = times[-1]
-
-    def field(name):
-        return np.asarray(FoamFieldFile(t / name).internal_field, dtype=float)
+    fields = {"alpha.small": a_small, "alpha.large": a_large,
+              "alpha.air": 1 - a_small - a_large, "Theta.small": rng.uniform(1e-4, 1e-2, n),
+              "Theta.large": rng.uniform(1e-4, 1e-2, n), "U.small": u_small, "U.large": u_large}
+    # Different densities, so that a denominator with rho_l twice shows.
+    field = one_step_box(
+        tmp, name, fields, n=N, scene_name="size",
+        write_objects=[f"{q}.{p}" for q in ("gs0", "Ps", "pf", "lambda", "kappa")
+                       for p in ("small", "large")] + ["Kd.smallAndLarge"],
+        phases=[{"name": "small", "diameter": 175e-6, "density": 1760.0, "fraction": 0.5},
+                {"name": "large", "diameter": 1000e-6, "density": 3000.0, "fraction": 0.5}],
+        restitution=E, alpha_max=ALPHA_MAX, alpha_min_friction=ALPHA_MIN_FRICTION,
+        friction_fr=FR, friction_eta=ETA, friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
+        solid_friction_coefficient=FRICTION_CFR, **overrides)
 
     # The exchange coefficient is evaluated before the step's pressure
     # correction has made the random velocities solenoidal: the prescribed
@@ -85,7 +66,7 @@ def closure_run(tmp: Path, name: str, **overrides):
     velocity = {"small": u_small, "large": u_large}
     solids = [ref.Solid(field(f"alpha.{p}"), field(f"Theta.{p}"), velocity[p], d, rho, E)
               for p, d, rho in (("small", 175e-6, 1760.0), ("large", 1000e-6, 3000.0))]
-    return case, solids, field
+    return solids, field
 
 
 @pytest.fixture(scope="module")
@@ -120,26 +101,26 @@ def _g0(solids):
 
 def test_inputs_survive_the_step(closure_case):
     """The tiny step leaves the prescribed state as it was (else the comparison is moot)."""
-    case, solids, field = closure_case
+    solids, field = closure_case
     assert solids[0].alpha.max() > 0.2 and (solids[0].alpha + solids[1].alpha).max() > 0.55
 
 
 def test_radial_distribution(closure_case):
-    _, solids, field = closure_case
+    solids, field = closure_case
     g0 = _g0(solids)
     _close(field("gs0.small"), g0(0, 0), "g0_ss of small")
     _close(field("gs0.large"), g0(1, 1), "g0_ss of large")
 
 
 def test_granular_pressure_eq7(closure_case):
-    _, solids, field = closure_case
+    solids, field = closure_case
     g0 = _g0(solids)
     _close(field("Ps.small"), ref.collisional_pressure(solids, 0, g0), "P_s of small")
     _close(field("Ps.large"), ref.collisional_pressure(solids, 1, g0), "P_s of large")
 
 
 def test_frictional_pressure_on_total_solids(closure_case):
-    _, solids, field = closure_case
+    solids, field = closure_case
     kw = dict(fr=FR, eta=ETA, p=P_EXP, alpha_max=ALPHA_MAX, alpha_min_friction=ALPHA_MIN_FRICTION,
               alpha_delta_min=DELTA_MIN, residual_alpha=RESIDUAL)
     pf = [ref.frictional_pressure_share(solids, s, **kw) for s in (0, 1)]
@@ -149,7 +130,7 @@ def test_frictional_pressure_on_total_solids(closure_case):
 
 
 def test_viscosities_and_conductivity(closure_case):
-    _, solids, field = closure_case
+    solids, field = closure_case
     g0 = _g0(solids)
     for s, name in enumerate(("small", "large")):
         g = g0(s, s)
@@ -167,8 +148,8 @@ def test_mu_i_friction_is_schaeffer_times_mu_of_i_over_sin_phi(closure_case,
     / gammaDot); the two runs start from the same fields and take the same
     1e-10 s step.
     """
-    _, solids, field = closure_case
-    _, _, field_mu_i = closure_case_mu_i
+    solids, field = closure_case
+    _, field_mu_i = closure_case_mu_i
     alphas = ref.total_solids(solids)
     mus, mu2 = np.sin(np.radians(PHI)), np.sin(np.radians(PHI2))
     for s, name in enumerate(("small", "large")):
@@ -194,7 +175,7 @@ def test_mu_i_friction_is_schaeffer_times_mu_of_i_over_sin_phi(closure_case,
 
 
 def test_solid_solid_exchange(closure_case):
-    _, solids, field = closure_case
+    solids, field = closure_case
     g_ls = _g0(solids)(0, 1)
     expected = ref.syamlal_exchange(solids[0], solids[1], g_ls, FRICTION_CFR)
     _close(field("Kd.smallAndLarge"), expected, "K_ls")
