@@ -28,6 +28,7 @@ from typing import Callable
 from foamlib import FoamFile
 
 from postprocess.io import live_driver_pid
+from postprocess.logscan import out_of_bounds, parse_bounds
 
 _TIME = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 _DT = re.compile(r"^deltaT = ([0-9.eE+-]+)")
@@ -156,8 +157,6 @@ def _diagnose(line: str, last_time: float) -> str | None:
     return None
 
 
-_FRACTION_N = re.compile(r"^(\w+) fraction, min, max = \S+ (\S+) (\S+)")
-_FRACTION_2 = re.compile(r"Min\((alpha\.\w+)\) = (\S+)\s+Max\(alpha\.\w+\) = (\S+)")
 
 
 def _crash_context(tail: list[str]) -> str:
@@ -171,21 +170,14 @@ def _crash_context(tail: list[str]) -> str:
     bounds: dict[str, tuple[float, float]] = {}
     solved = None
     for line in tail:
-        m = _FRACTION_N.search(line)
-        name = f"alpha.{m.group(1)}" if m else None
-        if not m:
-            m = _FRACTION_2.search(line)
-            name = m.group(1) if m else None
-        if m:
-            try:
-                bounds[name] = (float(m.group(2)), float(m.group(3)))
-            except ValueError:
-                bounds[name] = (math.nan, math.nan)
+        parsed = parse_bounds(line)
+        if parsed:
+            bounds[parsed[0]] = parsed[1:]
         m = _SOLVING.search(line)
         if m:
             solved = m.group(1)
     parts = [f"{n} left [0, 1] (min {lo:.3g}, max {hi:.3g})" for n, (lo, hi) in bounds.items()
-             if not (-0.01 <= lo and hi <= 1.01)]
+             if out_of_bounds(lo, hi)]
     if solved:
         parts.append(f"last field solved: {solved}")
     return "; ".join(parts)

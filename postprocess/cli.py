@@ -6,6 +6,7 @@
                            [--phases SMALL LARGE]
     drum-post compare CASE_A CASE_B [--time T] [--map OUT.png]
     drum-post montage CASE [CASE ...] -o OUT.png [--time T] [--label KEY ...]
+    drum-post bounds CASE [--tol 0.01] [-o CSV]
 """
 
 from __future__ import annotations
@@ -51,6 +52,14 @@ def main(argv: list[str] | None = None) -> int:
     mo.add_argument("--time", type=float)
     mo.add_argument("--label", nargs="*", help="parameters in the panel titles (default: those"
                                                " that differ)")
+    bd = sub.add_parser("bounds", help="phase fractions out of [0, 1] inside the solver's steps"
+                                       " (from its log)")
+    bd.add_argument("case", type=Path)
+    bd.add_argument("--tol", type=float, default=0.01,
+                    help="out of bounds: below -TOL or above 1 + TOL (default 0.01)")
+    bd.add_argument("-o", "--output", type=Path,
+                    help="CSV of the steps out of bounds (default:"
+                         " CASE/postProcessing/fraction_bounds.csv)")
     args = parser.parse_args(argv)
     try:
         if args.command == "report":
@@ -126,6 +135,27 @@ def main(argv: list[str] | None = None) -> int:
             from postprocess.io import DrumCase
 
             print(montage([DrumCase(c) for c in args.cases], args.output, args.time, args.label))
+        elif args.command == "bounds":
+            from dataclasses import asdict
+
+            from postprocess.logscan import case_bounds
+            from postprocess.tables import write_table
+
+            if args.tol < 0:
+                raise CaseError(f"parameter '--tol' must not be negative, got {args.tol}")
+            try:
+                summaries, out = case_bounds(args.case, args.tol)
+            except FileNotFoundError as err:
+                raise CaseError(str(err)) from None
+            for s in summaries.values():
+                first = "never" if s.steps_out == 0 else f"first at t = {s.first_out_time:.6g} s"
+                print(f"{s.field:20s} {s.steps_out} of {s.steps} steps out of "
+                      f"[{-args.tol:g}, {1 + args.tol:g}] ({first}); min {s.worst_min:.3g} at "
+                      f"t = {s.worst_min_time:.6g} s, max {s.worst_max:.3g} at "
+                      f"t = {s.worst_max_time:.6g} s")
+            path = args.output or args.case / "postProcessing" / "fraction_bounds.csv"
+            write_table(path, [asdict(r) for r in out], columns=("time", "field", "min", "max", "courant"))
+            print(f"-> {path}")
     except (CaseError, BedError) as err:
         print(f"drum-post: error: {err}", file=sys.stderr)
         return 2

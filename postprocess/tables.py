@@ -7,10 +7,14 @@ from pathlib import Path
 from typing import Any, Iterable
 
 
-def write_table(path: Path, rows: Iterable[dict[str, Any]]) -> Path:
-    """Write rows as CSV; the columns are the union of the rows' keys, in first-seen order."""
+def write_table(path: Path, rows: Iterable[dict[str, Any]],
+                columns: Iterable[str] = ()) -> Path:
+    """Write rows as CSV; the columns are ``columns``, then the rows' other keys, in first-seen order.
+
+    Without rows, the file has the header of ``columns`` alone.
+    """
     rows = list(rows)
-    keys: list[str] = []
+    keys: list[str] = list(columns)
     for row in rows:
         keys += [k for k in row if k not in keys]
     path = Path(path)

@@ -10,6 +10,7 @@ friction defaults; rerun it to check them.
 Usage::
 
     python scripts/angle_study.py [--sim-time 20] [--cells 1400] [--only NAME ...]
+        [--scene monodisperse] [--solver twoPhaseEulerFoam]
         [-o docs/results/angle_study.csv] [--workdir run/angle_study]
 """
 
@@ -34,42 +35,64 @@ from postprocess.report import report
 _MU_I = {"frictional_stress_model": "muI"}
 _MU_I_36_60 = {**_MU_I, "friction_angle": 36.0, "friction_angle_fast": 60.0, "friction_i0": 0.1}
 
+#: the scene table's defaults up to session 4, under which every variant
+#: below "session-4 defaults" ran: cell-centred momentum, 40 deg friction
+#: from 0.35 (and twoPhaseEulerFoam for the monodisperse scene: rerun those
+#: with --solver twoPhaseEulerFoam). Each such variant names them, so that
+#: a rerun reproduces its row whatever the table says now.
+SESSION4 = {"face_momentum": False, "friction_angle": 40.0, "alpha_min_friction": 0.35}
+_N_PHASE = {"solver": "reactingMultiphaseEulerFoam"}
+
 #: name -> scene overrides (on top of the scene table's values)
 VARIANTS: dict[str, dict] = {
-    "stock friction (28.5 deg, 0.5)": {"friction_angle": 28.5, "alpha_min_friction": 0.5},
     "table defaults": {},
-    "friction from 0.35": {"alpha_min_friction": 0.35},
-    "friction from 0.45": {"alpha_min_friction": 0.45},
-    "friction from 0.25": {"alpha_min_friction": 0.25},
-    "restitution 0.8": {"restitution": 0.8},
-    "equilibrium Theta": {"equilibrium": True},
-    "maxCo 0.5": {"max_co": 0.5},
-    "friction from 0.2": {"alpha_min_friction": 0.2},
-    "friction from 0.25, p 3": {"alpha_min_friction": 0.25, "friction_p": 3.0},
+    "cell-centred momentum": {"face_momentum": False},
+    "session-4 defaults": SESSION4,
+    "stock friction (28.5 deg, 0.5)": {**SESSION4, "friction_angle": 28.5, "alpha_min_friction": 0.5},
+    "friction from 0.35": {**SESSION4, "alpha_min_friction": 0.35},
+    "friction from 0.45": {**SESSION4, "alpha_min_friction": 0.45},
+    "friction from 0.25": {**SESSION4, "alpha_min_friction": 0.25},
+    "restitution 0.8": {**SESSION4, "restitution": 0.8},
+    "equilibrium Theta": {**SESSION4, "equilibrium": True},
+    "maxCo 0.5": {**SESSION4, "max_co": 0.5},
+    "friction from 0.2": {**SESSION4, "alpha_min_friction": 0.2},
+    "friction from 0.25, p 3": {**SESSION4, "alpha_min_friction": 0.25, "friction_p": 3.0},
     # p_rgh with the air's density (the solvers' buoyancyReference patch)
-    "air-referenced p_rgh": {"buoyancy_reference": "air"},
-    "mixture-referenced p_rgh": {"buoyancy_reference": "mixture"},
-    "air-referenced p_rgh, friction from 0.25": {"buoyancy_reference": "air",
+    "air-referenced p_rgh": {**SESSION4, "buoyancy_reference": "air"},
+    "mixture-referenced p_rgh": {**SESSION4, "buoyancy_reference": "mixture"},
+    "air-referenced p_rgh, friction from 0.25": {**SESSION4, "buoyancy_reference": "air",
                                                  "alpha_min_friction": 0.25},
     # rate-dependent friction (src/: muI): sin(phi) at rest, sin(phi2) in fast flow
-    "mu(I) 40-60 deg, I0 0.279": {**_MU_I, "friction_angle": 40.0,
+    "mu(I) 40-60 deg, I0 0.279": {**SESSION4, **_MU_I, "friction_angle": 40.0,
                                   "friction_angle_fast": 60.0, "friction_i0": 0.279},
-    "mu(I) 36-60 deg, I0 0.1": _MU_I_36_60,
+    "mu(I) 36-60 deg, I0 0.1": {**SESSION4, **_MU_I_36_60},
     # ... with a denser flowing layer: more collisional dissipation, or
     # friction from a lower solids fraction
-    "mu(I) 36-60 deg, I0 0.1, restitution 0.7": {**_MU_I_36_60, "restitution": 0.7},
+    "mu(I) 36-60 deg, I0 0.1, restitution 0.7": {**SESSION4, **_MU_I_36_60, "restitution": 0.7},
     # ... acting on the frictional plus the kinetic-collisional pressure
-    "mu(I) 36-60 deg, I0 0.1, total pressure": {**_MU_I_36_60, "friction_pressure": "total"},
-    "mu(I) 30-50 deg, I0 0.1, total pressure": {
+    "mu(I) 36-60 deg, I0 0.1, total pressure": {**SESSION4, **_MU_I_36_60, "friction_pressure": "total"},
+    "mu(I) 30-50 deg, I0 0.1, total pressure": {**SESSION4,
         **_MU_I_36_60, "friction_angle": 30.0, "friction_angle_fast": 50.0,
         "friction_pressure": "total"},
-    "mu(I) 36-60 deg, I0 0.1, friction from 0.2": {**_MU_I_36_60, "alpha_min_friction": 0.2},
+    "mu(I) 36-60 deg, I0 0.1, friction from 0.2": {**SESSION4, **_MU_I_36_60, "alpha_min_friction": 0.2},
     # the issue's other candidates: the face-momentum formulation (less
     # staggering of phase pressure and drag at the bed surface), and a
     # frictional pressure ten times stiffer (the bed holds its load nearer
     # alphaMinFriction, so a dilation unloads less of it)
-    "face momentum": {"face_momentum": True},
-    "frictional Fr 0.5": {"friction_fr": 0.5},
+    "face momentum": {**SESSION4, "face_momentum": True},
+    "frictional Fr 0.5": {**SESSION4, "friction_fr": 0.5},
+    "face momentum, friction from 0.25": {**SESSION4, "face_momentum": True, "alpha_min_friction": 0.25},
+    "face momentum, 50 deg": {**SESSION4, "face_momentum": True, "friction_angle": 50.0},
+    "face momentum, N-phase solver": {**SESSION4, "face_momentum": True,
+                                      **_N_PHASE},
+    "face momentum, N-phase solver, friction from 0.25, 50 deg": {**SESSION4,
+        "face_momentum": True, **_N_PHASE,
+        "alpha_min_friction": 0.25, "friction_angle": 50.0},
+    "face momentum, N-phase solver, friction from 0.25, 45 deg": {**SESSION4,
+        "face_momentum": True, **_N_PHASE,
+        "alpha_min_friction": 0.25, "friction_angle": 45.0},
+    "face momentum, friction from 0.25, 50 deg": {**SESSION4,
+        "face_momentum": True, "alpha_min_friction": 0.25, "friction_angle": 50.0},
 }
 
 
@@ -103,6 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scene", default="monodisperse")
     parser.add_argument("--cells", type=int, default=1400)
+    parser.add_argument("--solver", help="every variant's solver, unless it names its own"
+                                         " (default: the scene's)")
     parser.add_argument("--sim-time", type=float, default=20.0)
     parser.add_argument("--only", nargs="*", help="variant names to run (default: all)")
     parser.add_argument("-o", "--output", type=Path)
@@ -117,6 +142,8 @@ def main(argv: list[str] | None = None) -> int:
         workdir.mkdir(parents=True, exist_ok=True)
         first = None
         for name, overrides in variants.items():
+            if args.solver:
+                overrides = {"solver": args.solver, **overrides}
             row, case = run_variant(name, overrides, args.scene, args.cells, args.sim_time,
                                     workdir, first)
             first = first or case

@@ -29,7 +29,7 @@ from bench_timestep import bench
 from postprocess.tables import write_table
 
 VARIANTS: dict[str, dict] = {
-    "two-phase (twoPhaseEulerFoam)": {"scene": "monodisperse"},
+    "two-phase (twoPhaseEulerFoam)": {"scene": "monodisperse", "solver": "twoPhaseEulerFoam"},
     "one solid (reactingMultiphaseEulerFoam)": {
         "scene": "monodisperse", "solver": "reactingMultiphaseEulerFoam"},
     "two solids (size scene)": {"scene": "size"},

@@ -10,6 +10,14 @@ on the coarse mesh, and every written time is checked for:
 - solids mass drift below 1e-6 (relative, per phase);
 - a bounded granular temperature (``Theta <= 100`` m2/s2, the model's cap).
 
+The mass drift and the largest Theta also take in the solver's monitors
+(every ``monitor_interval`` steps, ``postprocess.monitors``), so a jump
+between written times counts, in a run that stops before its first write
+too; and the steps in which a phase fraction left [-0.01, 1.01] inside the
+solver's iterations are counted from its log (``postprocess.logscan``),
+reported beside the checks (a precursor, not a check: the solvers bound
+what they write).
+
 Prints one row per case and writes the table as CSV. The short version of
 every case runs in CI (tests/test_stability.py).
 
@@ -36,12 +44,14 @@ from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
 from postprocess.io import DrumCase
+from postprocess.logscan import case_bounds
+from postprocess.monitors import monitored_maxima, solids_volume_drift
 
 #: name -> scene overrides; "scene" names the base scene (default
-#: monodisperse, air + one solid in twoPhaseEulerFoam; "size" is air + 175 and
-#: 1000 um in reactingMultiphaseEulerFoam with the multi-solid library)
+#: monodisperse, air + one solid; "size" is air + 175 and 1000 um; both in
+#: reactingMultiphaseEulerFoam with the multi-solid library)
 _SIZE = "size"
-_NPHASE = "reactingMultiphaseEulerFoam"
+_TWO_PHASE = "twoPhaseEulerFoam"
 HARD_CASES: dict[str, dict] = {
     "fill 30 %": {"fill": 0.30},
     "10 rpm": {"rpm": 10.0},
@@ -51,12 +61,12 @@ HARD_CASES: dict[str, dict] = {
     "restitution 0.99": {"restitution": 0.99},
     "175 um only": {"phases": [{"name": "particles", "diameter": 175e-6, "density": 1760.0}]},
     "700 cells": {"cells": 700},
-    # the two cases above whose solids mass drifts in twoPhaseEulerFoam, in
-    # the N-phase solver with the library (the air as reference phase)
-    "packed at alphaMax, N-phase solver": {"alpha_initial": 0.6199, "solver": _NPHASE},
-    "175 um only, N-phase solver": {
+    # the two cases above whose solids mass drifted most in twoPhaseEulerFoam,
+    # the scenes' solver until session 5: the evidence for the switch
+    "packed at alphaMax, twoPhaseEulerFoam": {"alpha_initial": 0.6199, "solver": _TWO_PHASE},
+    "175 um only, twoPhaseEulerFoam": {
         "phases": [{"name": "particles", "diameter": 175e-6, "density": 1760.0}],
-        "solver": _NPHASE},
+        "solver": _TWO_PHASE},
     "bidisperse: fill 30 %": {"scene": _SIZE, "fill": 0.30},
     "bidisperse: 10 rpm": {"scene": _SIZE, "rpm": 10.0},
     "bidisperse: 30 rpm": {"scene": _SIZE, "rpm": 30.0},
@@ -85,7 +95,7 @@ PACKING_MARGIN = 0.01
 
 
 def check(case: Path) -> dict:
-    """Health of every written time of a run case."""
+    """Health of every written time of a run case, its monitors and its log."""
     c = DrumCase(case)
     times = c.times(complete_for=tuple(f"alpha.{p}" for p in c.solid_phases))
     alpha_max = float(c.scene["alpha_max"])
@@ -110,10 +120,24 @@ def check(case: Path) -> dict:
         masses = {p: float(np.sum(a * c.mesh.volumes)) for p, a in alphas.items()}
         m0 = m0 or masses
         drift = max(drift, max(abs(masses[p] / m0[p] - 1) for p in masses))
+    try:
+        drift = max(drift, *solids_volume_drift(case).values())
+        maxima = monitored_maxima(case)
+        nan |= any(math.isnan(v) for v in maxima.values())
+        theta_max = max([theta_max] + [v for f, v in maxima.items() if f.startswith("Theta.")])
+    except FileNotFoundError:
+        pass  # not run far enough for a monitor row: the written times are all there is
+    try:
+        _, out = case_bounds(case)
+        steps_out = len({r.time for r in out})
+        first_out = min((r.time for r in out), default=math.nan)
+    except FileNotFoundError:
+        steps_out, first_out = 0, math.nan
     return {"times": len(times), "last_time_s": times[-1] if times else math.nan, "nan": nan,
             "max_solids": worst_pack, "packing_ok": worst_pack <= alpha_max + PACKING_MARGIN,
             "mass_drift": drift, "mass_ok": drift < DRIFT_LIMIT,
-            "theta_max": theta_max, "theta_ok": theta_max < THETA_CAP}
+            "theta_max": theta_max, "theta_ok": theta_max < THETA_CAP,
+            "steps_out_of_bounds": steps_out, "first_out_of_bounds_s": first_out}
 
 
 def healthy(health: dict) -> bool:
@@ -144,6 +168,54 @@ def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
     return row
 
 
+def _sig(value: str, digits: int = 3) -> str:
+    try:
+        x = float(value)
+    except ValueError:
+        return value
+    if x == 0 or math.isnan(x):
+        return f"{x:g}"
+    return f"{x:.1e}" if abs(x) < 1e-2 else f"{x:.{digits}g}"
+
+
+def markdown(table: Path, names: list[str]) -> str:
+    """The README's table of a stability CSV: one row per hard case in ``names``."""
+    import csv
+
+    head = ("| hard case | status | simulated [s] | max Σα_s | mass drift | max Θ [m²/s²] "
+            "| steps out of [0, 1] | healthy |\n|---|---|---|---|---|---|---|---|")
+    lines = [head]
+    for r in csv.DictReader(open(table)):
+        if r["case"] not in names:
+            continue
+        status = r["status"] if r["status"] != "diverged" else f"diverged at {_sig(r['sim_time_s'], 4)} s"
+        lines.append(f"| {r['case']} | {status} | {_sig(r['sim_time_s'], 4)} | "
+                     f"{float(r['max_solids']):.3f} | {_sig(r['mass_drift'])} | "
+                     f"{_sig(r['theta_max'])} | {r.get('steps_out_of_bounds', '')} | "
+                     f"{r['healthy']} |")
+    return "\n".join(lines)
+
+
+def recheck(table: Path, workdir: Path, names: list[str]) -> int:
+    """Check the cases of ``workdir`` again and rewrite their rows of ``table``.
+
+    A row whose case folder is gone is kept as it was.
+    """
+    import csv
+
+    rows = list(csv.DictReader(open(table)))
+    for row in rows:
+        case = case_folder(workdir, row["case"])
+        if row["case"] not in names or not (case / "scene.json").exists():
+            continue
+        row.update(check(case))
+        row["healthy"] = row["status"] == "finished" and healthy(row)
+        print(" | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row.values()),
+              flush=True)
+    write_table(table, rows)
+    return 0 if all(str(r["healthy"]) == "True" for r in rows) else 1
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sim-time", type=float, default=0.3)
@@ -156,8 +228,23 @@ def main(argv: list[str] | None = None) -> int:
                         help="keep the cases here (default: a temporary folder); a stopped"
                              " call then resumes its cases, and cases already in --output"
                              " are not run again")
+    parser.add_argument("--recheck", action="store_true",
+                        help="run nothing: check the cases of --workdir again (after a change"
+                             " to the checks) and rewrite their rows of --output")
+    parser.add_argument("--markdown", action="store_true",
+                        help="run nothing: print the table of --output as the README's"
+                             " markdown")
     args = parser.parse_args(argv)
     names = [n for n in HARD_CASES if not args.only or n in args.only]
+    if args.markdown:
+        if not (args.output and args.output.exists()):
+            parser.error("--markdown needs an existing --output")
+        print(markdown(args.output, names))
+        return 0
+    if args.recheck:
+        if not (args.workdir and args.output and args.output.exists()):
+            parser.error("--recheck needs --workdir and an existing --output")
+        return recheck(args.output, args.workdir, names)
     done: dict[str, dict] = {}
     if args.output and args.workdir and args.output.exists():
         import csv

@@ -37,7 +37,8 @@ def one_step(tmp: Path, name: str, **overrides):
     u[:, 2] = 0.0
     fields = {"alpha.particles": alpha, "alpha.air": 1 - alpha, "U.particles": u,
               "Theta.particles": rng.uniform(1e-4, 1e-2, n)}
-    return one_step_box(tmp, name, fields, n=N, scene_name="monodisperse", alpha_max=ALPHA_MAX,
+    return one_step_box(tmp, name, fields, n=N, scene_name="monodisperse",
+                        solver="twoPhaseEulerFoam", alpha_max=ALPHA_MAX,
                         alpha_min_friction=ALPHA_MIN_FRICTION, friction_fr=FR, friction_eta=ETA,
                         friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
                         friction_angle=PHI, **overrides)

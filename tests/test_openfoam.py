@@ -68,9 +68,15 @@ def test_empty_three_phase_drum_at_rest_stays_at_rest(coarse_case, tmp_path):
 
 
 def test_empty_closed_drum_at_rest_stays_at_rest(coarse_case, tmp_path):
-    """A miscompiled solver shows here: spurious m/s velocities in a still drum."""
-    case = tmp_path / "empty"
-    shutil.copytree(coarse_case, case, ignore=shutil.ignore_patterns("log.*", "postProcessing"))
+    """A miscompiled solver shows here: spurious m/s velocities in a still drum.
+
+    twoPhaseEulerFoam is the solver Debian miscompiled (the N-phase solver's
+    still drum is the test above).
+    """
+    case = generate(load_scene("monodisperse", cells=1400, solver="twoPhaseEulerFoam"),
+                    tmp_path / "empty")
+    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+    shutil.copytree(case / "0.orig", case / "0")
     with FoamFile(case / "0" / "alpha.particles") as f:
         f["internalField"] = 0.0
     with FoamFile(case / "0" / "alpha.air") as f:
@@ -157,6 +163,22 @@ def test_short_run_is_bounded_and_conserves_mass(short_run):
     assert status["status"] == "finished"
 
 
+def test_monitors_and_log_see_every_step_of_the_short_run(short_run):
+    """Between written times too: the monitored mass and the in-step fraction bounds."""
+    from postprocess.logscan import case_bounds
+    from postprocess.monitors import monitored_maxima, read_monitor, solids_volume_drift
+
+    monitored = read_monitor(short_run, "solidsVolume")
+    assert len(monitored) >= 3 and monitored.time[-1] > 0.2  # every 20 steps
+    assert solids_volume_drift(short_run)["alpha.particles"] < 1e-6
+    maxima = monitored_maxima(short_run)
+    assert maxima["alpha.particles"] <= DrumCase(short_run).scene["alpha_max"] + 1e-3
+    assert 0 < maxima["Theta.particles"] < 100
+    summaries, out = case_bounds(short_run)
+    assert summaries["alpha.particles"].steps > 10
+    assert not out, f"fractions out of [0, 1] inside steps: {out[:3]}"
+
+
 def test_wall_moves_with_the_drum(short_run):
     c = DrumCase(short_run)
     omega = c.scene["derived"]["omega"]
@@ -170,7 +192,7 @@ def test_wall_moves_with_the_drum(short_run):
 
 def test_run_resumes_from_latest_time(short_run):
     assert run_case(short_run, end_time=0.4, progress_every=30) == 0
-    log = (short_run / "log.twoPhaseEulerFoam").read_text()
+    log = (short_run / f"log.{DrumCase(short_run).scene['solver']}").read_text()
     assert "resumed from t = 0.3" in log
     assert log.count("Starting time loop") == 2
     assert DrumCase(short_run).times()[-1] == pytest.approx(0.4)
@@ -221,7 +243,7 @@ def test_sigterm_to_the_driver_stops_the_solver(coarse_case, tmp_path):
         f["endTime"] = 50.0
     proc = subprocess.Popen([sys.executable, "-m", "cases.generate", "run", str(case)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    log = case / "log.twoPhaseEulerFoam"
+    log = case / f"log.{DrumCase(case).scene['solver']}"
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and (not log.exists() or "Time = " not in log.read_text()):
         time.sleep(0.5)

@@ -14,7 +14,7 @@ pytestmark = [requires_openfoam, pytest.mark.openfoam]
 
 #: Hard cases whose solids mass drifts beyond 1e-6 even in a short run; the
 #: table in the README says why. Their drift is measured, not asserted.
-KNOWN_MASS_DRIFT = {"packed at alphaMax"}
+KNOWN_MASS_DRIFT = {"packed at alphaMax, twoPhaseEulerFoam"}
 #: Hard cases whose algebraic granular temperature reaches the model's cap
 #: (100 m2/s2) in dilute cells at once; measured, not asserted (README).
 KNOWN_THETA_CAP = {n for n in HARD_CASES if "equilibrium Theta" in n}
@@ -51,3 +51,19 @@ def test_a_rerun_resumes_interrupted_cases_and_skips_the_others(tmp_path, monkey
     stability.main(["--only", "10 rpm", "30 rpm", "--workdir", str(tmp_path / "w"),
                     "-o", str(out)])
     assert ran == ["30 rpm"]
+
+
+def test_the_readme_table_is_printed_from_the_csv(tmp_path, capsys):
+    import stability
+    from postprocess.tables import write_table
+
+    out = write_table(tmp_path / "t.csv", [
+        {"case": "10 rpm", "status": "finished", "sim_time_s": 12.0, "max_solids": 0.5503,
+         "mass_drift": 1.62e-6, "theta_max": 0.125, "steps_out_of_bounds": 0, "healthy": False},
+        {"case": "bidisperse: size ratio 10", "status": "diverged", "sim_time_s": 15.0776,
+         "max_solids": 0.55, "mass_drift": 0.0563, "theta_max": 100.0,
+         "steps_out_of_bounds": 5, "healthy": False}])
+    assert stability.main(["--markdown", "-o", str(out)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[2] == "| 10 rpm | finished | 12 | 0.550 | 1.6e-06 | 0.125 | 0 | False |"
+    assert lines[3].startswith("| bidisperse: size ratio 10 | diverged at 15.08 s | 15.08 |")

@@ -1,0 +1,191 @@
+"""Phase-fraction bounds read from a solver log, time step by time step.
+
+A written time shows the fields after the solver has bounded them; the log
+shows what happened inside a step. Both multiphase solvers print each
+phase's extremes after every phase-fraction solution (inner PIMPLE
+iterations included): reactingMultiphaseEulerFoam as ``<phase> fraction,
+min, max = <mean> <min> <max>``, twoPhaseEulerFoam as ``Min(alpha.<phase>)
+= <min>  Max(alpha.<phase>) = <max>``. A fraction that leaves [0, 1] there
+and is clipped afterwards changes the mass, or precedes a divergence, long
+before any written field shows it.
+
+    drum-post bounds CASE [--tol 0.01] [-o CSV]
+
+Examples
+--------
+>>> parse_bounds("large fraction, min, max = 0.0258 -0.18 0.275")
+('alpha.large', -0.18, 0.275)
+>>> parse_bounds("Min(alpha.particles) = 0  Max(alpha.particles) = 0.62")
+('alpha.particles', 0.0, 0.62)
+"""
+
+from __future__ import annotations
+
+import gzip
+import math
+import re
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+FRACTION_N = re.compile(r"^(\w+) fraction, min, max = \S+ (\S+) (\S+)")
+FRACTION_2 = re.compile(r"Min\((alpha\.\w+)\) = (\S+)\s+Max\(alpha\.\w+\) = (\S+)")
+_TIME = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
+_COURANT = re.compile(r"^Courant Number mean: \S+ max: (\S+)")
+
+
+def parse_bounds(line: str) -> tuple[str, float, float] | None:
+    """``(field, min, max)`` of a solver's phase-fraction report line, else None.
+
+    A value the solver printed as ``nan`` (or garbled) is returned as NaN.
+    """
+    m = FRACTION_N.search(line)
+    name = f"alpha.{m.group(1)}" if m else None
+    if not m:
+        m = FRACTION_2.search(line)
+        name = m.group(1) if m else None
+    if not m:
+        return None
+    try:
+        return name, float(m.group(2)), float(m.group(3))
+    except ValueError:
+        return name, math.nan, math.nan
+
+
+def out_of_bounds(lo: float, hi: float, tol: float = 0.01) -> bool:
+    """Whether a fraction's extremes leave [-tol, 1 + tol] (NaN counts as out)."""
+    return not (-tol <= lo and hi <= 1 + tol)
+
+
+@dataclass(frozen=True)
+class StepBounds:
+    """The extremes of one phase fraction over all solutions of one time step.
+
+    ``courant`` is the largest Courant number the solver printed in the
+    step's block of the log: the one computed from the step's final fluxes,
+    before it sets the next time step (NaN where none was printed).
+    """
+
+    time: float
+    field: str
+    min: float
+    max: float
+    courant: float = math.nan
+
+
+def solver_logs(case: Path) -> list[Path]:
+    """The case's solver log pieces in the order written: ``log.<solver>.<k>.gz``, then the log.
+
+    ``drum-case run`` gzips a log past a size (``cases/run.py``); the pieces
+    are numbered from 1.
+    """
+    logs = [p for p in case.glob("log.*Foam") if p.is_file()]
+    pieces = []
+    for log in logs:
+        numbered = sorted(case.glob(f"{log.name}.*.gz"),
+                          key=lambda p: int(p.name[len(log.name) + 1:-3]))
+        pieces += numbered + [log]
+    return pieces
+
+
+def _lines(paths: Iterable[Path]) -> Iterator[str]:
+    for path in paths:
+        opener = gzip.open if path.suffix == ".gz" else open
+        with opener(path, "rt", errors="replace") as fh:
+            yield from fh
+
+
+def step_bounds(lines: Iterable[str]) -> Iterator[StepBounds]:
+    """Each phase fraction's extremes per time step of a solver log."""
+    time = math.nan
+    courant = math.nan
+    current: dict[str, tuple[float, float]] = {}
+
+    def flush() -> Iterator[StepBounds]:
+        for name, (lo, hi) in current.items():
+            yield StepBounds(time, name, lo, hi, courant)
+        current.clear()
+
+    for line in lines:
+        m = _TIME.match(line)
+        if m:
+            yield from flush()
+            time, courant = float(m.group(1)), math.nan
+            continue
+        m = _COURANT.match(line)
+        if m:
+            try:
+                value = float(m.group(1))
+            except ValueError:
+                value = math.inf
+            courant = value if math.isnan(courant) else max(courant, value)
+            continue
+        parsed = parse_bounds(line)
+        if parsed:
+            name, lo, hi = parsed
+            current[name] = _widen(current.get(name), (lo, hi))
+    yield from flush()
+
+
+def _widen(old: tuple[float, float] | None, new: tuple[float, float]) -> tuple[float, float]:
+    """The range covering both; NaN once either had a NaN (it stays visible)."""
+    values = new if old is None else (*old, *new)
+    if any(math.isnan(v) for v in values):
+        return math.nan, math.nan
+    return min(values[::2]), max(values[1::2])
+
+
+@dataclass(frozen=True)
+class BoundsSummary:
+    """What a log says about one phase fraction's bounds over a run."""
+
+    field: str
+    steps: int
+    steps_out: int
+    first_out_time: float
+    worst_min: float
+    worst_min_time: float
+    worst_max: float
+    worst_max_time: float
+
+
+def summarize(records: Iterable[StepBounds], tol: float = 0.01
+              ) -> tuple[dict[str, BoundsSummary], list[StepBounds]]:
+    """Per field: steps, steps out of [-tol, 1 + tol], the first such time and the extremes.
+
+    Returns the summaries and the out-of-bounds steps themselves.
+    """
+    acc: dict[str, dict] = {}
+    out: list[StepBounds] = []
+    for r in records:
+        a = acc.setdefault(r.field, {"steps": 0, "steps_out": 0, "first": math.nan,
+                                     "lo": math.inf, "lo_t": math.nan,
+                                     "hi": -math.inf, "hi_t": math.nan})
+        a["steps"] += 1
+        if out_of_bounds(r.min, r.max, tol):
+            a["steps_out"] += 1
+            out.append(r)
+            if math.isnan(a["first"]):
+                a["first"] = r.time
+        if r.min < a["lo"]:
+            a["lo"], a["lo_t"] = r.min, r.time
+        if r.max > a["hi"]:
+            a["hi"], a["hi_t"] = r.max, r.time
+    summaries = {f: BoundsSummary(f, a["steps"], a["steps_out"], a["first"], a["lo"], a["lo_t"],
+                                  a["hi"], a["hi_t"]) for f, a in acc.items()}
+    return summaries, out
+
+
+def case_bounds(case: Path, tol: float = 0.01
+                ) -> tuple[dict[str, BoundsSummary], list[StepBounds]]:
+    """:func:`summarize` over all solver log pieces of a case.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the case has no solver log.
+    """
+    logs = solver_logs(case)
+    if not logs:
+        raise FileNotFoundError(f"{case}: no solver log (log.<solver>): has it run?")
+    return summarize(step_bounds(_lines(logs)), tol)
