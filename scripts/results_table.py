@@ -15,7 +15,9 @@ from pathlib import Path
 COLUMNS = (
     ("case", "case", "{}"),
     ("cells", "cells", "{}"),
-    ("alpha_min_friction", "friction from", "{}"),
+    ("solver", "solver", "{}"),
+    ("momentum", "momentum", "{}"),
+    ("friction", "friction", "{}"),
     ("revolutions", "revolutions", "{:.2f}"),
     ("window_revolutions", "window [rev]", "{0[0]:.1f}-{0[1]:.1f}"),
     ("angle_deg_mean", "angle mean [deg]", "{:.1f}"),
@@ -33,7 +35,12 @@ def rows(results: Path) -> list[list[str]]:
     for path in sorted(results.glob("*/summary.json")):
         s = json.loads(path.read_text())
         s["case"] = path.parent.name
-        s["alpha_min_friction"] = s["settings"]["alpha_min_friction"]
+        settings = s["settings"]
+        # summaries written before the solver was recorded ran twoPhaseEulerFoam
+        s["solver"] = {"twoPhaseEulerFoam": "two-phase", "reactingMultiphaseEulerFoam": "N-phase"}[
+            settings.get("solver") or "twoPhaseEulerFoam"]
+        s["momentum"] = "faces" if settings.get("face_momentum") else "cells"
+        s["friction"] = f"{settings['friction_angle']:g} deg from {settings['alpha_min_friction']:g}"
         s["angle_range"] = f"{s['angle_deg_min']:.1f}-{s['angle_deg_max']:.1f}"
         out.append([fmt.format(s[key]) for key, _, fmt in COLUMNS])
     return out

@@ -93,16 +93,20 @@ VARIANTS: dict[str, dict] = {
 STUDY = "fixed dt 1e-3 (study)"
 #: bump when measure() changes: cached measures of another version are redone
 MEASURE_VERSION = 4
+#: the scene table's values the table was measured with (see variant_scene)
+SESSION4_DEFAULTS = {"delta_t": 1e-3, "face_momentum": False, "friction_angle": 40.0,
+                     "alpha_min_friction": 0.35}
 LACEY_TOL = 0.02
 MAP_TOL = 0.05
 
 
 def variant_scene(name: str, horizon: float, write_interval: float):
     """The scene of variant ``name``."""
-    # every variant of the table started at dt 1e-3 s (the scenes' first
-    # step before it became 1e-4 s): kept, so that they stay comparable
+    # Every variant of the table ran with the scenes' defaults of session 4:
+    # a first step of 1e-3 s, cell-centred momentum, friction 40 deg from
+    # 0.35. Kept, so that a rerun or a new variant stays comparable with them.
     return load_scene(SCENE, end_time=horizon, write_interval=write_interval,
-                      stop_when_steady=False, **{"delta_t": 1e-3, **VARIANTS[name]})
+                      stop_when_steady=False, **{**SESSION4_DEFAULTS, **VARIANTS[name]})
 
 
 def _run(args: tuple[str, str, float]) -> tuple[str, int]:
