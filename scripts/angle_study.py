@@ -48,6 +48,24 @@ VARIANTS: dict[str, dict] = {
     "table defaults": {},
     "cell-centred momentum": {"face_momentum": False},
     "session-4 defaults": SESSION4,
+    # why the size scene (175 + 1000 um at 1760 kg/m3) flows at a third of
+    # the monodisperse angle: the air's drag (nearly inviscid air), or the
+    # density (the monodisperse grains at 1760 kg/m3)
+    "air viscosity 1e-7": {"air_viscosity": 1e-7},
+    "1000 um at 1760 kg/m3": {"phases": [{"name": "particles", "diameter": 1000e-6,
+                                          "density": 1760.0}]},
+    # the default mesh's angle swings where the coarse one's is steady: a
+    # rate-strengthening friction (well-posed for moderate I, Barker et al.
+    # 2015), or the time step
+    "175 um at 1760 kg/m3": {"phases": [{"name": "particles", "diameter": 175e-6,
+                                         "density": 1760.0}]},
+    "no solid-solid drag": {"solid_solid_drag": False},
+    "Sinclair-Jackson radial function": {"radial_model": "SinclairJackson"},
+    "one solid in two phases": {"phases": [
+        {"name": "small", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5},
+        {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]},
+    "mu(I) 45-60 deg, I0 0.279": {**_MU_I, "friction_angle_fast": 60.0, "friction_i0": 0.279},
+    "fixed dt 1e-3": {"adjust_time_step": False, "delta_t": 1e-3},
     "stock friction (28.5 deg, 0.5)": {**SESSION4, "friction_angle": 28.5, "alpha_min_friction": 0.5},
     "friction from 0.35": {**SESSION4, "alpha_min_friction": 0.35},
     "friction from 0.45": {**SESSION4, "alpha_min_friction": 0.45},
@@ -102,7 +120,13 @@ def run_variant(name: str, overrides: dict, scene_name: str, cells: int, sim_tim
                        **overrides)
     case = prepare_case(scene, case_folder(workdir, name), mesh_from)
     rc = run_case(case, end_time=sim_time, progress_every=120, out=io.StringIO())
+    return measure_variant(name, overrides, case, rc), case
+
+
+def measure_variant(name: str, overrides: dict, case: Path, rc: int = 0) -> dict:
+    """The row of a variant's case, from what it has written (a stopped run too)."""
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    period = json.loads((case / "scene.json").read_text())["derived"]["period"]
     rows = report(case, maps=False)
     t = np.array([r.time for r in rows])
     late = t >= 0.5 * t[-1]
@@ -117,9 +141,9 @@ def run_variant(name: str, overrides: dict, scene_name: str, cells: int, sim_tim
         "angle_max_deviation_deg": float(np.nanmax(np.abs(angle - np.nanmean(angle)))),
         "air_max_mps": float(np.mean([r.air_max for r, k in zip(rows, late) if k])),
         "mass_drift": float(sum(rows[-1].masses.values()) / m0 - 1),
-        "wall_s_per_rev": status["wall_seconds_total"] / status["sim_seconds_total"] * scene.period,
+        "wall_s_per_rev": status["wall_seconds_total"] / status["sim_seconds_total"] * period,
     }
-    return row, case
+    return row
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -134,8 +158,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workdir", type=Path,
                         help="keep the cases here (default: a temporary folder); a stopped"
                              " call then resumes them")
+    parser.add_argument("--measure-only", action="store_true",
+                        help="run nothing: measure the variants' cases of --workdir as far"
+                             " as they got (a stopped study)")
     args = parser.parse_args(argv)
     variants = {k: v for k, v in VARIANTS.items() if not args.only or k in args.only}
+    if args.measure_only:
+        if not args.workdir:
+            parser.error("--measure-only needs --workdir")
+        rows = [measure_variant(n, v, case_folder(args.workdir, n)) for n, v in variants.items()
+                if (case_folder(args.workdir, n) / "scene.json").exists()]
+        for row in rows:
+            print(" | ".join(f"{v:.4g}" if isinstance(v, float) else str(v)
+                             for v in row.values()), flush=True)
+        if args.output:
+            write_table(args.output, rows)
+        return 0
     rows = []
     with tempfile.TemporaryDirectory(prefix="angle_") as tmp:
         workdir = args.workdir or Path(tmp)

@@ -31,3 +31,18 @@ def test_bench_scaling_refuses_a_bad_count():
 
     with pytest.raises(SystemExit):
         main(["--cells", "0"])
+
+
+def test_angle_study_measures_a_stopped_study_again(tmp_path):
+    """--measure-only rebuilds a variant's row from its case, as the run wrote it."""
+    from angle_study import main
+
+    work, first, again = tmp_path / "w", tmp_path / "a.csv", tmp_path / "b.csv"
+    assert main(["--sim-time", "1.0", "--cells", "700", "--only", "table defaults",
+                 "--workdir", str(work), "-o", str(first)]) == 0
+    row = next(csv.DictReader(open(first)))
+    assert row["status"] == "finished" and float(row["sim_time_s"]) == pytest.approx(1.0)
+    assert abs(float(row["mass_drift"])) < 1e-6
+    assert main(["--measure-only", "--only", "table defaults", "--workdir", str(work),
+                 "-o", str(again)]) == 0
+    assert next(csv.DictReader(open(again))) == row

@@ -69,15 +69,16 @@ def closure_run(tmp: Path, name: str, **overrides):
     return solids, field
 
 
+#: friction angle of the closure box, and the mu(I) coefficients: a small
+#: I0, so that mu(I) is far from sin(phi) at the box's inertial numbers and
+#: a wrong I shows
+PHI, PHI2, I0 = 40.0, 60.0, 0.002
+
+
 @pytest.fixture(scope="module")
 def closure_case(tmp_path_factory):
     """The closures of the table's models, one step from prescribed fields."""
-    return closure_run(tmp_path_factory.mktemp("closures"), "closures")
-
-
-#: mu(I) coefficients of the closure box: a small I0, so that mu(I) is far
-#: from sin(phi) at the box's inertial numbers and a wrong I shows
-PHI, PHI2, I0 = 40.0, 60.0, 0.002
+    return closure_run(tmp_path_factory.mktemp("closures"), "closures", friction_angle=PHI)
 
 
 @pytest.fixture(scope="module")
