@@ -207,8 +207,11 @@ def _solids(time: Path, names=("small", "large")) -> dict[str, np.ndarray]:
 def test_three_phase_bed_settles_without_overpacking(tmp_path):
     """A well-mixed bed of 175 and 1000 um settling in a closed box for 1 s."""
     nx, ny, w, h = 8, 16, 0.04, 0.08
+    # friction from 0.35 (the table's value when this test was written): each
+    # phase alone (0.25-0.27) stays below it, the total (0.5) above
     case = box_case(tmp_path, "settle", nx=nx, ny=ny, length=w, height=h,
-                    end_time=1.0, write_interval=0.1, max_delta_t=2e-3)
+                    end_time=1.0, write_interval=0.1, max_delta_t=2e-3,
+                    alpha_min_friction=ALPHA_MIN_FRICTION)
     y = (np.arange(nx * ny) // nx + 0.5) * h / ny
     total = np.where(y < 0.5 * h, 0.5, 0.0)
     _write(case, "alpha.small", 0.5 * total)

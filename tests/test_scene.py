@@ -57,7 +57,9 @@ def test_fill_definitions():
 
 
 def test_generated_dictionaries_carry_the_scene_values(tmp_path):
-    scene = load_scene("monodisperse", rpm=3.0, restitution=0.8, fill=0.2)
+    # the two-phase solver's layout (the N-phase one: tests/test_scenes.py)
+    scene = load_scene("monodisperse", rpm=3.0, restitution=0.8, fill=0.2,
+                       solver="twoPhaseEulerFoam")
     case = generate(scene, tmp_path / "c")
     phase = scene.phases[0]
     props = FoamFile(case / "constant" / "phaseProperties")

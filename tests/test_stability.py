@@ -12,9 +12,10 @@ from stability import HARD_CASES, run_hard_case
 
 pytestmark = [requires_openfoam, pytest.mark.openfoam]
 
-#: Hard cases whose solids mass drifts beyond 1e-6 even in a short run; the
-#: table in the README says why. Their drift is measured, not asserted.
-KNOWN_MASS_DRIFT = {"packed at alphaMax, twoPhaseEulerFoam"}
+#: Hard cases whose solids mass drifts beyond 1e-6 even in a short run: the
+#: twoPhaseEulerFoam ones, kept as the evidence for running every scene in
+#: the N-phase solver (README). Their drift is measured, not asserted.
+KNOWN_MASS_DRIFT = {n for n in HARD_CASES if n.endswith(", twoPhaseEulerFoam")}
 #: Hard cases whose algebraic granular temperature reaches the model's cap
 #: (100 m2/s2) in dilute cells at once; measured, not asserted (README).
 KNOWN_THETA_CAP = {n for n in HARD_CASES if "equilibrium Theta" in n}
