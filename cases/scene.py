@@ -153,6 +153,8 @@ class Scene:
     #: written to PIMPLE, but neither v1912 multiphase Euler solver reads it
     #: (the speed study measured bit-identical fields): no effect
     momentum_predictor: bool = False
+    #: PIMPLE faceMomentum: momentum on the cell faces (the scene table's
+    #: default: with the cell-centred form the bed slumps, README "Face momentum")
     face_momentum: bool = False
     partial_elimination: bool = False
     #: density of p_rgh = p - rho g h: "air" (the solvers' buoyancyReference
