@@ -61,6 +61,10 @@ VARIANTS: dict[str, dict] = {
                                          "density": 1760.0}]},
     "no solid-solid drag": {"solid_solid_drag": False},
     "Sinclair-Jackson radial function": {"radial_model": "SinclairJackson"},
+    "500 and 1000 um": {"phases": [
+        {"name": "small", "diameter": 500e-6, "density": 1760.0, "fraction": 0.5},
+        {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]},
+    "restitution 0.7": {"restitution": 0.7},
     "one solid in two phases": {"phases": [
         {"name": "small", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5},
         {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]},
