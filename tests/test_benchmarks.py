@@ -46,3 +46,12 @@ def test_angle_study_measures_a_stopped_study_again(tmp_path):
     assert main(["--measure-only", "--only", "table defaults", "--workdir", str(work),
                  "-o", str(again)]) == 0
     assert next(csv.DictReader(open(again))) == row
+
+
+def test_every_angle_study_variant_is_a_valid_scene():
+    from angle_study import VARIANTS
+    from cases.scene import load_scene
+
+    for name, overrides in VARIANTS.items():
+        scene = "size" if len(overrides.get("phases", [None])) == 2 else "monodisperse"
+        load_scene(scene, **overrides)  # a bad value raises SceneError, naming it
