@@ -42,6 +42,7 @@ _MU_I_36_60 = {**_MU_I, "friction_angle": 36.0, "friction_angle_fast": 60.0, "fr
 #: a rerun reproduces its row whatever the table says now.
 SESSION4 = {"face_momentum": False, "friction_angle": 40.0, "alpha_min_friction": 0.35}
 _N_PHASE = {"solver": "reactingMultiphaseEulerFoam"}
+_TWO_PHASE = {"solver": "twoPhaseEulerFoam"}
 
 #: name -> scene overrides (on top of the scene table's values)
 VARIANTS: dict[str, dict] = {
@@ -92,8 +93,10 @@ VARIANTS: dict[str, dict] = {
     # friction from a lower solids fraction
     "mu(I) 36-60 deg, I0 0.1, restitution 0.7": {**SESSION4, **_MU_I_36_60, "restitution": 0.7},
     # ... acting on the frictional plus the kinetic-collisional pressure
-    "mu(I) 36-60 deg, I0 0.1, total pressure": {**SESSION4, **_MU_I_36_60, "friction_pressure": "total"},
-    "mu(I) 30-50 deg, I0 0.1, total pressure": {**SESSION4,
+    # (an option of the two-phase library only)
+    "mu(I) 36-60 deg, I0 0.1, total pressure": {**SESSION4, **_MU_I_36_60, **_TWO_PHASE,
+                                                "friction_pressure": "total"},
+    "mu(I) 30-50 deg, I0 0.1, total pressure": {**SESSION4, **_TWO_PHASE,
         **_MU_I_36_60, "friction_angle": 30.0, "friction_angle_fast": 50.0,
         "friction_pressure": "total"},
     "mu(I) 36-60 deg, I0 0.1, friction from 0.2": {**SESSION4, **_MU_I_36_60, "alpha_min_friction": 0.2},
