@@ -157,8 +157,6 @@ def _diagnose(line: str, last_time: float) -> str | None:
     return None
 
 
-
-
 def _crash_context(tail: list[str]) -> str:
     """What the log says before a crash: fractions out of [0, 1], last field solved.
 

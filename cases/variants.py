@@ -20,6 +20,14 @@ from cases.generate import generate, read_scene
 from cases.scene import Scene
 
 
+#: The scene table's defaults up to session 4 where they have changed since:
+#: the studies measured under them (``scripts/angle_study.py``,
+#: ``scripts/speed_error.py``) pin them, so that their tables stay
+#: reproducible whatever the table says now. (The monodisperse scene ran in
+#: twoPhaseEulerFoam then; the bidisperse scenes in reactingMultiphaseEulerFoam.)
+SESSION4_DEFAULTS = {"face_momentum": False, "friction_angle": 40.0, "alpha_min_friction": 0.35}
+
+
 def case_folder(workdir: Path, name: str) -> Path:
     """A plain folder name for a variant called ``name``."""
     return workdir / "".join(ch if ch.isalnum() else "_" for ch in name)

@@ -6,7 +6,7 @@
                            [--phases SMALL LARGE]
     drum-post compare CASE_A CASE_B [--time T] [--map OUT.png]
     drum-post montage CASE [CASE ...] -o OUT.png [--time T] [--label KEY ...]
-    drum-post bounds CASE [--tol 0.01] [-o CSV]
+    drum-post bounds CASE [--tol 0.01] [-o CSV]   (and the monitored volume jumps)
 """
 
 from __future__ import annotations
@@ -53,7 +53,8 @@ def main(argv: list[str] | None = None) -> int:
     mo.add_argument("--label", nargs="*", help="parameters in the panel titles (default: those"
                                                " that differ)")
     bd = sub.add_parser("bounds", help="phase fractions out of [0, 1] inside the solver's steps"
-                                       " (from its log)")
+                                       " (from its log), and the solids volume's jumps (from"
+                                       " its monitor)")
     bd.add_argument("case", type=Path)
     bd.add_argument("--tol", type=float, default=0.01,
                     help="out of bounds: below -TOL or above 1 + TOL (default 0.01)")
@@ -136,9 +137,10 @@ def main(argv: list[str] | None = None) -> int:
 
             print(montage([DrumCase(c) for c in args.cases], args.output, args.time, args.label))
         elif args.command == "bounds":
-            from dataclasses import asdict
+            from dataclasses import asdict, fields
 
-            from postprocess.logscan import case_bounds
+            from postprocess.logscan import StepBounds, case_bounds
+            from postprocess.monitors import solids_volume_jumps
             from postprocess.tables import write_table
 
             if args.tol < 0:
@@ -153,8 +155,15 @@ def main(argv: list[str] | None = None) -> int:
                       f"[{-args.tol:g}, {1 + args.tol:g}] ({first}); min {s.worst_min:.3g} at "
                       f"t = {s.worst_min_time:.6g} s, max {s.worst_max:.3g} at "
                       f"t = {s.worst_max_time:.6g} s")
+            try:  # what the clip of those fractions did to the mass, from the monitor
+                for j in solids_volume_jumps(args.case):
+                    print(f"{j.field:20s} volume {j.change:+.3g} (of the first) between "
+                          f"t = {j.t_from:.6g} and {j.t_to:.6g} s")
+            except FileNotFoundError:
+                pass
             path = args.output or args.case / "postProcessing" / "fraction_bounds.csv"
-            write_table(path, [asdict(r) for r in out], columns=("time", "field", "min", "max", "courant"))
+            write_table(path, [asdict(r) for r in out],
+                        columns=[f.name for f in fields(StepBounds)])
             print(f"-> {path}")
     except (CaseError, BedError) as err:
         print(f"drum-post: error: {err}", file=sys.stderr)

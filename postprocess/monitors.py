@@ -84,6 +84,11 @@ def read_monitor(case: Path, name: str) -> Monitor:
     return Monitor(data[:, 0], {h: data[:, i + 1] for i, h in enumerate(header)})
 
 
+def _field_name(column: str) -> str:
+    """``volIntegrate(alpha.small)`` -> ``alpha.small``."""
+    return column[column.index("(") + 1:-1] if "(" in column else column
+
+
 def solids_volume_drift(case: Path) -> dict[str, float]:
     """Per solid fraction: the largest |V(t)/V(first) - 1| over the monitored steps.
 
@@ -91,18 +96,40 @@ def solids_volume_drift(case: Path) -> dict[str, float]:
     change from the initial field is in the written-time check.
     """
     mon = read_monitor(case, "solidsVolume")
-    drift = {}
-    for column, v in mon.values.items():
-        field = column[column.index("(") + 1:-1] if "(" in column else column
-        drift[field] = float(np.max(np.abs(v / v[0] - 1))) if v[0] > 0 else float("nan")
-    return drift
+    return {_field_name(column): float(np.max(np.abs(v / v[0] - 1))) if v[0] > 0
+            else float("nan") for column, v in mon.values.items()}
 
 
 def monitored_maxima(case: Path) -> dict[str, float]:
     """Per field of ``solidsMax``: its largest value over the monitored steps (NaN if any)."""
     mon = read_monitor(case, "solidsMax")
-    out = {}
+    return {_field_name(column): float("nan") if np.isnan(v).any() else float(np.max(v))
+            for column, v in mon.values.items()}
+
+
+@dataclass(frozen=True)
+class VolumeJump:
+    """A change of a solid's volume between two monitored steps."""
+
+    field: str
+    t_from: float
+    t_to: float
+    change: float
+
+
+def solids_volume_jumps(case: Path, threshold: float = 1e-6) -> list[VolumeJump]:
+    """Each change of a solid's volume between consecutive monitor rows above ``threshold``.
+
+    ``change`` is relative to the first monitored volume; ``t_from`` and
+    ``t_to`` (the two monitored times) bracket the steps in which it happened.
+    """
+    mon = read_monitor(case, "solidsVolume")
+    jumps = []
     for column, v in mon.values.items():
-        field = column[column.index("(") + 1:-1] if "(" in column else column
-        out[field] = float("nan") if np.isnan(v).any() else float(np.max(v))
-    return out
+        if v[0] <= 0:
+            continue
+        rel = np.diff(v) / v[0]
+        for i in np.flatnonzero(np.abs(rel) > threshold):
+            jumps.append(VolumeJump(_field_name(column), float(mon.time[i]),
+                                    float(mon.time[i + 1]), float(rel[i])))
+    return sorted(jumps, key=lambda j: j.t_from)

@@ -1,4 +1,4 @@
-"""Writing result tables: a list of row dictionaries to CSV."""
+"""Result tables: lists of row dictionaries, to and from CSV, and as a console line."""
 
 from __future__ import annotations
 
@@ -24,3 +24,15 @@ def write_table(path: Path, rows: Iterable[dict[str, Any]],
         writer.writeheader()
         writer.writerows(rows)
     return path
+
+
+def read_table(path: Path) -> list[dict[str, str]]:
+    """The rows of a CSV written by :func:`write_table` (values as text)."""
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def format_row(row: dict[str, Any], digits: int = 3) -> str:
+    """One row as a console line: values joined by `` | ``, floats to ``digits``."""
+    return " | ".join(f"{v:.{digits}g}" if isinstance(v, float) else str(v)
+                      for v in row.values())

@@ -25,22 +25,20 @@ from pathlib import Path
 
 import numpy as np
 
-from postprocess.tables import write_table
+from postprocess.tables import format_row, write_table
 from cases.run import run_case
 from cases.scene import load_scene
-from cases.variants import case_folder, prepare_case
+from cases.variants import SESSION4_DEFAULTS, case_folder, prepare_case
 from postprocess.report import report
 
 #: the mu(I) friction of src/, and its most-used coefficients
 _MU_I = {"frictional_stress_model": "muI"}
 _MU_I_36_60 = {**_MU_I, "friction_angle": 36.0, "friction_angle_fast": 60.0, "friction_i0": 0.1}
 
-#: the scene table's defaults up to session 4, under which every variant
-#: below "session-4 defaults" ran: cell-centred momentum, 40 deg friction
-#: from 0.35 (and twoPhaseEulerFoam for the monodisperse scene: rerun those
-#: with --solver twoPhaseEulerFoam). Each such variant names them, so that
-#: a rerun reproduces its row whatever the table says now.
-SESSION4 = {"face_momentum": False, "friction_angle": 40.0, "alpha_min_friction": 0.35}
+#: every variant below "session-4 defaults" ran with those defaults (and the
+#: monodisperse ones in twoPhaseEulerFoam: rerun those with --solver
+#: twoPhaseEulerFoam); each names them, so that a rerun reproduces its row
+_S4 = SESSION4_DEFAULTS
 _N_PHASE = {"solver": "reactingMultiphaseEulerFoam"}
 _TWO_PHASE = {"solver": "twoPhaseEulerFoam"}
 
@@ -48,75 +46,76 @@ _TWO_PHASE = {"solver": "twoPhaseEulerFoam"}
 VARIANTS: dict[str, dict] = {
     "table defaults": {},
     "cell-centred momentum": {"face_momentum": False},
-    "session-4 defaults": SESSION4,
+    "session-4 defaults": _S4,
     # why the size scene (175 + 1000 um at 1760 kg/m3) flows at a third of
-    # the monodisperse angle: the air's drag (nearly inviscid air), or the
-    # density (the monodisperse grains at 1760 kg/m3)
-    "air viscosity 1e-7": {"air_viscosity": 1e-7},
+    # the monodisperse angle (run with --scene size, except the one-solid
+    # ones): each solid alone, one solid split in two phases, and the
+    # suspects taken out one at a time
     "1000 um at 1760 kg/m3": {"phases": [{"name": "particles", "diameter": 1000e-6,
                                           "density": 1760.0}]},
-    # the default mesh's angle swings where the coarse one's is steady: a
-    # rate-strengthening friction (well-posed for moderate I, Barker et al.
-    # 2015), or the time step
     "175 um at 1760 kg/m3": {"phases": [{"name": "particles", "diameter": 175e-6,
                                          "density": 1760.0}]},
-    "no solid-solid drag": {"solid_solid_drag": False},
-    "Sinclair-Jackson radial function": {"radial_model": "SinclairJackson"},
-    "500 and 1000 um": {"phases": [
-        {"name": "small", "diameter": 500e-6, "density": 1760.0, "fraction": 0.5},
-        {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]},
-    "restitution 0.7": {"restitution": 0.7},
     "one solid in two phases": {"phases": [
         {"name": "small", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5},
         {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]},
+    "500 and 1000 um": {"phases": [
+        {"name": "small", "diameter": 500e-6, "density": 1760.0, "fraction": 0.5},
+        {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]},
+    "air viscosity 1e-7": {"air_viscosity": 1e-7},
+    "no solid-solid drag": {"solid_solid_drag": False},
+    "Sinclair-Jackson radial function": {"radial_model": "SinclairJackson"},
+    "restitution 0.7": {"restitution": 0.7},
+    # the default mesh's angle swings where the coarse one's is steady: a
+    # rate-strengthening friction (well-posed for moderate I, Barker et al.
+    # 2015), or the time step
     "mu(I) 45-60 deg, I0 0.279": {**_MU_I, "friction_angle_fast": 60.0, "friction_i0": 0.279},
     "fixed dt 1e-3": {"adjust_time_step": False, "delta_t": 1e-3},
-    "stock friction (28.5 deg, 0.5)": {**SESSION4, "friction_angle": 28.5, "alpha_min_friction": 0.5},
-    "friction from 0.35": {**SESSION4, "alpha_min_friction": 0.35},
-    "friction from 0.45": {**SESSION4, "alpha_min_friction": 0.45},
-    "friction from 0.25": {**SESSION4, "alpha_min_friction": 0.25},
-    "restitution 0.8": {**SESSION4, "restitution": 0.8},
-    "equilibrium Theta": {**SESSION4, "equilibrium": True},
-    "maxCo 0.5": {**SESSION4, "max_co": 0.5},
-    "friction from 0.2": {**SESSION4, "alpha_min_friction": 0.2},
-    "friction from 0.25, p 3": {**SESSION4, "alpha_min_friction": 0.25, "friction_p": 3.0},
+    "stock friction (28.5 deg, 0.5)": {**_S4, "friction_angle": 28.5, "alpha_min_friction": 0.5},
+    "friction from 0.35": {**_S4, "alpha_min_friction": 0.35},
+    "friction from 0.45": {**_S4, "alpha_min_friction": 0.45},
+    "friction from 0.25": {**_S4, "alpha_min_friction": 0.25},
+    "restitution 0.8": {**_S4, "restitution": 0.8},
+    "equilibrium Theta": {**_S4, "equilibrium": True},
+    "maxCo 0.5": {**_S4, "max_co": 0.5},
+    "friction from 0.2": {**_S4, "alpha_min_friction": 0.2},
+    "friction from 0.25, p 3": {**_S4, "alpha_min_friction": 0.25, "friction_p": 3.0},
     # p_rgh with the air's density (the solvers' buoyancyReference patch)
-    "air-referenced p_rgh": {**SESSION4, "buoyancy_reference": "air"},
-    "mixture-referenced p_rgh": {**SESSION4, "buoyancy_reference": "mixture"},
-    "air-referenced p_rgh, friction from 0.25": {**SESSION4, "buoyancy_reference": "air",
+    "air-referenced p_rgh": {**_S4, "buoyancy_reference": "air"},
+    "mixture-referenced p_rgh": {**_S4, "buoyancy_reference": "mixture"},
+    "air-referenced p_rgh, friction from 0.25": {**_S4, "buoyancy_reference": "air",
                                                  "alpha_min_friction": 0.25},
     # rate-dependent friction (src/: muI): sin(phi) at rest, sin(phi2) in fast flow
-    "mu(I) 40-60 deg, I0 0.279": {**SESSION4, **_MU_I, "friction_angle": 40.0,
+    "mu(I) 40-60 deg, I0 0.279": {**_S4, **_MU_I, "friction_angle": 40.0,
                                   "friction_angle_fast": 60.0, "friction_i0": 0.279},
-    "mu(I) 36-60 deg, I0 0.1": {**SESSION4, **_MU_I_36_60},
+    "mu(I) 36-60 deg, I0 0.1": {**_S4, **_MU_I_36_60},
     # ... with a denser flowing layer: more collisional dissipation, or
     # friction from a lower solids fraction
-    "mu(I) 36-60 deg, I0 0.1, restitution 0.7": {**SESSION4, **_MU_I_36_60, "restitution": 0.7},
+    "mu(I) 36-60 deg, I0 0.1, restitution 0.7": {**_S4, **_MU_I_36_60, "restitution": 0.7},
     # ... acting on the frictional plus the kinetic-collisional pressure
     # (an option of the two-phase library only)
-    "mu(I) 36-60 deg, I0 0.1, total pressure": {**SESSION4, **_MU_I_36_60, **_TWO_PHASE,
+    "mu(I) 36-60 deg, I0 0.1, total pressure": {**_S4, **_MU_I_36_60, **_TWO_PHASE,
                                                 "friction_pressure": "total"},
-    "mu(I) 30-50 deg, I0 0.1, total pressure": {**SESSION4, **_TWO_PHASE,
+    "mu(I) 30-50 deg, I0 0.1, total pressure": {**_S4, **_TWO_PHASE,
         **_MU_I_36_60, "friction_angle": 30.0, "friction_angle_fast": 50.0,
         "friction_pressure": "total"},
-    "mu(I) 36-60 deg, I0 0.1, friction from 0.2": {**SESSION4, **_MU_I_36_60, "alpha_min_friction": 0.2},
+    "mu(I) 36-60 deg, I0 0.1, friction from 0.2": {**_S4, **_MU_I_36_60, "alpha_min_friction": 0.2},
     # the issue's other candidates: the face-momentum formulation (less
     # staggering of phase pressure and drag at the bed surface), and a
     # frictional pressure ten times stiffer (the bed holds its load nearer
     # alphaMinFriction, so a dilation unloads less of it)
-    "face momentum": {**SESSION4, "face_momentum": True},
-    "frictional Fr 0.5": {**SESSION4, "friction_fr": 0.5},
-    "face momentum, friction from 0.25": {**SESSION4, "face_momentum": True, "alpha_min_friction": 0.25},
-    "face momentum, 50 deg": {**SESSION4, "face_momentum": True, "friction_angle": 50.0},
-    "face momentum, N-phase solver": {**SESSION4, "face_momentum": True,
+    "face momentum": {**_S4, "face_momentum": True},
+    "frictional Fr 0.5": {**_S4, "friction_fr": 0.5},
+    "face momentum, friction from 0.25": {**_S4, "face_momentum": True, "alpha_min_friction": 0.25},
+    "face momentum, 50 deg": {**_S4, "face_momentum": True, "friction_angle": 50.0},
+    "face momentum, N-phase solver": {**_S4, "face_momentum": True,
                                       **_N_PHASE},
-    "face momentum, N-phase solver, friction from 0.25, 50 deg": {**SESSION4,
+    "face momentum, N-phase solver, friction from 0.25, 50 deg": {**_S4,
         "face_momentum": True, **_N_PHASE,
         "alpha_min_friction": 0.25, "friction_angle": 50.0},
-    "face momentum, N-phase solver, friction from 0.25, 45 deg": {**SESSION4,
+    "face momentum, N-phase solver, friction from 0.25, 45 deg": {**_S4,
         "face_momentum": True, **_N_PHASE,
         "alpha_min_friction": 0.25, "friction_angle": 45.0},
-    "face momentum, friction from 0.25, 50 deg": {**SESSION4,
+    "face momentum, friction from 0.25, 50 deg": {**_S4,
         "face_momentum": True, "alpha_min_friction": 0.25, "friction_angle": 50.0},
 }
 
@@ -176,8 +175,7 @@ def main(argv: list[str] | None = None) -> int:
         rows = [measure_variant(n, v, case_folder(args.workdir, n)) for n, v in variants.items()
                 if (case_folder(args.workdir, n) / "scene.json").exists()]
         for row in rows:
-            print(" | ".join(f"{v:.4g}" if isinstance(v, float) else str(v)
-                             for v in row.values()), flush=True)
+            print(format_row(row, 4), flush=True)
         if args.output:
             write_table(args.output, rows)
         return 0
@@ -193,8 +191,7 @@ def main(argv: list[str] | None = None) -> int:
                                     workdir, first)
             first = first or case
             rows.append(row)
-            print(" | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in row.values()),
-                  flush=True)
+            print(format_row(row, 4), flush=True)
     if args.output:
         write_table(args.output, rows)
     return 0

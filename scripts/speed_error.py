@@ -56,7 +56,7 @@ import numpy as np
 
 from cases.run import run_case
 from cases.scene import load_scene
-from cases.variants import case_folder, prepare_case
+from cases.variants import SESSION4_DEFAULTS, case_folder, prepare_case
 from postprocess.tables import write_table
 from stability import check, healthy
 
@@ -93,20 +93,18 @@ VARIANTS: dict[str, dict] = {
 STUDY = "fixed dt 1e-3 (study)"
 #: bump when measure() changes: cached measures of another version are redone
 MEASURE_VERSION = 4
-#: the scene table's values the table was measured with (see variant_scene)
-SESSION4_DEFAULTS = {"delta_t": 1e-3, "face_momentum": False, "friction_angle": 40.0,
-                     "alpha_min_friction": 0.35}
 LACEY_TOL = 0.02
 MAP_TOL = 0.05
 
 
 def variant_scene(name: str, horizon: float, write_interval: float):
     """The scene of variant ``name``."""
-    # Every variant of the table ran with the scenes' defaults of session 4:
-    # a first step of 1e-3 s, cell-centred momentum, friction 40 deg from
-    # 0.35. Kept, so that a rerun or a new variant stays comparable with them.
+    # Every variant of the table ran with the scenes' defaults of session 4,
+    # and a first step of 1e-3 s (the scenes' until then). Kept, so that a
+    # rerun or a new variant stays comparable with them.
     return load_scene(SCENE, end_time=horizon, write_interval=write_interval,
-                      stop_when_steady=False, **{**SESSION4_DEFAULTS, **VARIANTS[name]})
+                      stop_when_steady=False,
+                      **{**SESSION4_DEFAULTS, "delta_t": 1e-3, **VARIANTS[name]})
 
 
 def _run(args: tuple[str, str, float]) -> tuple[str, int]:

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from postprocess.tables import write_table
+from postprocess.tables import format_row, read_table, write_table
 from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
@@ -179,14 +179,12 @@ def _sig(value: str, digits: int = 3) -> str:
 
 
 def markdown(table: Path, names: list[str]) -> str:
-    """The README's table of a stability CSV: one row per hard case in ``names``."""
-    import csv
-
+    """The README's table of a stability CSV: its rows, or those in ``names``."""
     head = ("| hard case | status | simulated [s] | max Σα_s | mass drift | max Θ [m²/s²] "
             "| steps out of [0, 1] | healthy |\n|---|---|---|---|---|---|---|---|")
     lines = [head]
-    for r in csv.DictReader(open(table)):
-        if r["case"] not in names:
+    for r in read_table(table):
+        if names and r["case"] not in names:
             continue
         status = r["status"] if r["status"] != "diverged" else f"diverged at {_sig(r['sim_time_s'], 4)} s"
         lines.append(f"| {r['case']} | {status} | {_sig(r['sim_time_s'], 4)} | "
@@ -199,19 +197,18 @@ def markdown(table: Path, names: list[str]) -> str:
 def recheck(table: Path, workdir: Path, names: list[str]) -> int:
     """Check the cases of ``workdir`` again and rewrite their rows of ``table``.
 
-    A row whose case folder is gone is kept as it was.
+    Every row, or those in ``names``; a row whose case folder is gone is
+    kept as it was (a table may hold cases that ``HARD_CASES`` no longer
+    names, as they ran).
     """
-    import csv
-
-    rows = list(csv.DictReader(open(table)))
+    rows = read_table(table)
     for row in rows:
         case = case_folder(workdir, row["case"])
-        if row["case"] not in names or not (case / "scene.json").exists():
+        if (names and row["case"] not in names) or not (case / "scene.json").exists():
             continue
         row.update(check(case))
         row["healthy"] = row["status"] == "finished" and healthy(row)
-        print(" | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row.values()),
-              flush=True)
+        print(format_row(row), flush=True)
     write_table(table, rows)
     return 0 if all(str(r["healthy"]) == "True" for r in rows) else 1
 
@@ -235,23 +232,20 @@ def main(argv: list[str] | None = None) -> int:
                         help="run nothing: print the table of --output as the README's"
                              " markdown")
     args = parser.parse_args(argv)
-    names = [n for n in HARD_CASES if not args.only or n in args.only]
     if args.markdown:
         if not (args.output and args.output.exists()):
             parser.error("--markdown needs an existing --output")
-        print(markdown(args.output, names))
+        print(markdown(args.output, args.only or []))
         return 0
     if args.recheck:
         if not (args.workdir and args.output and args.output.exists()):
             parser.error("--recheck needs --workdir and an existing --output")
-        return recheck(args.output, args.workdir, names)
+        return recheck(args.output, args.workdir, args.only or [])
+    names = [n for n in HARD_CASES if not args.only or n in args.only]
     done: dict[str, dict] = {}
     if args.output and args.workdir and args.output.exists():
-        import csv
-
         # an interrupted case resumes; finished and diverged ones are results
-        done = {r["case"]: r for r in csv.DictReader(open(args.output))
-                if r["status"] != "interrupted"}
+        done = {r["case"]: r for r in read_table(args.output) if r["status"] != "interrupted"}
     rows = [done[n] for n in names if n in done]
     with tempfile.TemporaryDirectory(prefix="stability_") as tmp:
         workdir = args.workdir or Path(tmp)
@@ -263,8 +257,7 @@ def main(argv: list[str] | None = None) -> int:
             sim = args.revolutions * 60.0 / rpm if args.revolutions else args.sim_time
             row = run_hard_case(name, sim, workdir, cells=args.cells)
             rows.append(row)
-            print(" | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in row.values()),
-                  flush=True)
+            print(format_row(row), flush=True)
             if args.output:  # after every case: a stopped call loses nothing
                 write_table(args.output, [r for n in names for r in rows if r["case"] == n])
             if row["status"] == "interrupted":  # asked to stop: not the next case either

@@ -11,7 +11,8 @@ import pytest
 
 from postprocess.cli import main as drum_post
 from postprocess.logscan import case_bounds, parse_bounds, step_bounds
-from postprocess.monitors import monitored_maxima, read_monitor, solids_volume_drift
+from postprocess.monitors import (monitored_maxima, read_monitor, solids_volume_drift,
+                                  solids_volume_jumps)
 
 #: three time steps of reactingMultiphaseEulerFoam's log: in the second, the
 #: second of two alpha solutions takes alpha.large to -0.18 and the air above 1
@@ -102,6 +103,10 @@ def test_monitors_join_resumes_and_measure_drift(tmp_path):
     drift = solids_volume_drift(tmp_path)
     assert drift["alpha.small"] == 0.0
     assert drift["alpha.large"] == pytest.approx(0.01)
+    # the one jump, between the monitored times that bracket it
+    (jump,) = solids_volume_jumps(tmp_path)
+    assert (jump.field, jump.t_from, jump.t_to) == ("alpha.large", 0.3, 0.4)
+    assert jump.change == pytest.approx(0.01)
     _monitor(tmp_path, "solidsMax", "0", ["max(alpha.small)", "max(Theta.small)"],
              [(0.1, 0.3, 1e-3), (0.2, 0.31, 100.0)])
     assert monitored_maxima(tmp_path) == {"alpha.small": 0.31, "Theta.small": 100.0}

@@ -15,7 +15,7 @@ pytestmark = [requires_openfoam, pytest.mark.openfoam]
 #: Hard cases whose solids mass drifts beyond 1e-6 even in a short run: the
 #: twoPhaseEulerFoam ones, kept as the evidence for running every scene in
 #: the N-phase solver (README). Their drift is measured, not asserted.
-KNOWN_MASS_DRIFT = {n for n in HARD_CASES if n.endswith(", twoPhaseEulerFoam")}
+KNOWN_MASS_DRIFT = {n for n, o in HARD_CASES.items() if o.get("solver") == "twoPhaseEulerFoam"}
 #: Hard cases whose algebraic granular temperature reaches the model's cap
 #: (100 m2/s2) in dilute cells at once; measured, not asserted (README).
 KNOWN_THETA_CAP = {n for n in HARD_CASES if "equilibrium Theta" in n}
