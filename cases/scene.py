@@ -120,10 +120,14 @@ class Scene:
     #: number half-way between sin(friction_angle) and mu2
     friction_angle_fast: float = 60.0
     friction_i0: float = 0.279
-    #: muI only: the pressure the friction acts on, "frictional" (pf) or
-    #: "total" (pf + the kinetic theory's Lun pressure; twoPhaseEulerFoam)
+    #: the pressure the friction acts on, "frictional" (pf) or "total" (pf +
+    #: the kinetic-collisional pressure; in twoPhaseEulerFoam muI only)
     friction_pressure: str = "frictional"
     max_nut: float = 1000.0
+    #: multi-solid JohnsonJacksonSchaeffer only: the velocity fluctuations'
+    #: strain rate Theta/d^2 in the frictional viscosity (Srivastava and
+    #: Sundaresan 2003), which keeps it finite where the mean flow stops
+    friction_fluctuation_strain_rate: bool = False
     # multi-solid library only (reactingMultiphaseEulerFoam)
     dilatation_dissipation: bool = True
     solid_solid_drag: bool = True
@@ -400,10 +404,16 @@ def validate(scene: Scene) -> None:
     if scene.friction_pressure not in FRICTION_PRESSURES:
         raise SceneError(f"parameter 'friction_pressure' must be one of {FRICTION_PRESSURES},"
                          f" got {scene.friction_pressure!r}")
-    if scene.friction_pressure == "total" and (
-            scene.solver != "twoPhaseEulerFoam" or scene.granular_pressure_model != "Lun"):
-        raise SceneError("parameter 'friction_pressure' = 'total' needs solver"
-                         " 'twoPhaseEulerFoam' and granular_pressure_model 'Lun'")
+    if scene.friction_pressure == "total" and scene.solver == "twoPhaseEulerFoam" and (
+            scene.frictional_stress_model != "muI" or scene.granular_pressure_model != "Lun"):
+        raise SceneError("parameter 'friction_pressure' = 'total' needs, in twoPhaseEulerFoam,"
+                         " frictional_stress_model 'muI' and granular_pressure_model 'Lun'")
+    if scene.friction_fluctuation_strain_rate and (
+            scene.solver != "reactingMultiphaseEulerFoam"
+            or scene.frictional_stress_model != "JohnsonJacksonSchaeffer"):
+        raise SceneError("parameter 'friction_fluctuation_strain_rate' needs solver"
+                         " 'reactingMultiphaseEulerFoam' and frictional_stress_model"
+                         " 'JohnsonJacksonSchaeffer'")
     if not scene.friction_i0 > 0.0:
         raise SceneError(f"parameter 'friction_i0' must be positive, got {scene.friction_i0}")
     if scene.min_revolutions < 0:

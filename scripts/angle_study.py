@@ -70,6 +70,22 @@ VARIANTS: dict[str, dict] = {
     # 2015), or the time step
     "mu(I) 45-60 deg, I0 0.279": {**_MU_I, "friction_angle_fast": 60.0, "friction_i0": 0.279},
     "fixed dt 1e-3": {"adjust_time_step": False, "delta_t": 1e-3},
+    # ... or the frictional viscosity's unbounded growth as the strain rate
+    # vanishes (Schaeffer's nu ~ 1/|D|): a cap (viscoplastic regularisation)
+    "frictional viscosity cap 1 m2/s": {"max_nut": 1.0},
+    # ... or regularised by the velocity fluctuations' strain rate
+    # (Srivastava and Sundaresan 2003), which gives it Theta's length scale
+    "fluctuation strain rate": {"friction_fluctuation_strain_rate": True},
+    "fluctuation strain rate, 50 deg": {"friction_fluctuation_strain_rate": True,
+                                        "friction_angle": 50.0},
+    # ... or a friction that dilation cannot unload: the coefficient acts on
+    # the frictional plus the kinetic-collisional pressure (Schneiderbauer et
+    # al. 2012; the two-phase library's muI), constant or rising with I
+    "Schaeffer 45 deg on the total pressure": {**_MU_I, **_TWO_PHASE, "friction_angle": 45.0,
+                                               "friction_angle_fast": 45.0,
+                                               "friction_pressure": "total"},
+    "mu(I) 36-60 deg, I0 0.1, on the total pressure": {**_MU_I_36_60, **_TWO_PHASE,
+                                                       "friction_pressure": "total"},
     "stock friction (28.5 deg, 0.5)": {**_S4, "friction_angle": 28.5, "alpha_min_friction": 0.5},
     "friction from 0.35": {**_S4, "alpha_min_friction": 0.35},
     "friction from 0.45": {**_S4, "alpha_min_friction": 0.45},

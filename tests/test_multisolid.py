@@ -89,6 +89,20 @@ def closure_case_mu_i(tmp_path_factory):
                        friction_angle_fast=PHI2, friction_i0=I0)
 
 
+@pytest.fixture(scope="module")
+def closure_case_fluctuation(tmp_path_factory):
+    """The same step with Theta/d^2 in the frictional strain rate (Srivastava-Sundaresan)."""
+    return closure_run(tmp_path_factory.mktemp("closures_fsr"), "closures_fsr",
+                       friction_angle=PHI, friction_fluctuation_strain_rate=True)
+
+
+@pytest.fixture(scope="module")
+def closure_case_total_pressure(tmp_path_factory):
+    """The same step with the friction on pf + P_s (frictionPressure total)."""
+    return closure_run(tmp_path_factory.mktemp("closures_total"), "closures_total",
+                       friction_angle=PHI, friction_pressure="total")
+
+
 def _close(actual, expected, what):
     expected = np.broadcast_to(expected, np.shape(actual))
     scale = np.maximum(np.abs(expected), 1e-300)
@@ -310,3 +324,49 @@ def test_one_solid_reproduces_the_two_phase_solver(tmp_path, coarse_case):
     assert abs(multi["angle_deg"] - two["angle_deg"]) < 5.0, results
     assert abs(multi["max_solids"] - two["max_solids"]) < 0.01, results
     assert abs(multi["solids_bed_mean"] / two["solids_bed_mean"] - 1) < 0.25, results
+
+
+def test_fluctuation_strain_rate_in_schaeffer_viscosity(closure_case, closure_case_fluctuation):
+    """nu = pf/rho sin(phi)/sqrt(gammaDot^2 + 2 Theta/d^2) with the option on.
+
+    gammaDot = 2 sqrt(II_D) is recovered from the plain Schaeffer run, which
+    starts from the same fields and takes the same 1e-10 s step.
+    """
+    solids, field = closure_case
+    _, field_fsr = closure_case_fluctuation
+    sin_phi = np.sin(np.radians(PHI))
+    for s, name in enumerate(("small", "large")):
+        solid = solids[s]
+        nu_s, nu_f = field(f"nuFric.{name}"), field_fsr(f"nuFric.{name}")
+        pf_by_rho = field(f"pf.{name}") / solid.density
+        cells = (nu_s > 0) & (field(f"nut.{name}") < 999.0)
+        assert cells.sum() >= 3, f"{name}: too few frictional cells below the cap"
+        gamma_dot = pf_by_rho[cells] * sin_phi / nu_s[cells]
+        theta = field_fsr(f"Theta.{name}")[cells]
+        expected = pf_by_rho[cells] * sin_phi / np.sqrt(
+            gamma_dot**2 + 2 * theta / solid.diameter**2)
+        assert np.min(nu_s[cells] / expected) > 1.5, "the fluctuations must matter here"
+        worst = np.max(np.abs(nu_f[cells] / expected - 1))
+        assert worst < 1e-4, f"{name}: viscosity off by {worst:.2e} relative"
+
+
+def test_friction_on_the_total_pressure(closure_case, closure_case_total_pressure):
+    """nu = (pf_k + P_s,k)/rho sin(phi)/gammaDot with frictionPressure total.
+
+    The phase pressure itself stays pf_k: only the viscosity changes.
+    """
+    solids, field = closure_case
+    _, field_total = closure_case_total_pressure
+    sin_phi = np.sin(np.radians(PHI))
+    for s, name in enumerate(("small", "large")):
+        rho = solids[s].density
+        nu_s, nu_t = field(f"nuFric.{name}"), field_total(f"nuFric.{name}")
+        cells = (nu_s > 0) & (field(f"nut.{name}") < 999.0) & (field_total(f"nut.{name}") < 999.0)
+        assert cells.sum() >= 3, f"{name}: too few frictional cells below the cap"
+        gamma_dot = field(f"pf.{name}")[cells] / rho * sin_phi / nu_s[cells]
+        p_total = field_total(f"pf.{name}")[cells] + field_total(f"Ps.{name}")[cells]
+        expected = p_total / rho * sin_phi / gamma_dot
+        assert np.max(expected / nu_s[cells]) > 1.1, "P_s must matter here"
+        worst = np.max(np.abs(nu_t[cells] / expected - 1))
+        assert worst < 1e-4, f"{name}: viscosity off by {worst:.2e} relative"
+        _close(field_total(f"pf.{name}"), field(f"pf.{name}"), f"pf of {name}")

@@ -39,8 +39,9 @@ def test_every_scene_of_the_table_is_valid():
     ({"friction_angle_fast": 20.0}, "'friction_angle_fast'"),
     ({"friction_i0": 0.0}, "'friction_i0'"),
     ({"friction_pressure": "kinetic"}, "'friction_pressure'"),
-    ({"friction_pressure": "total", "solver": "reactingMultiphaseEulerFoam"},
-     "'friction_pressure'"),
+    ({"friction_pressure": "total", "solver": "twoPhaseEulerFoam"}, "'friction_pressure'"),
+    ({"friction_fluctuation_strain_rate": True, "solver": "twoPhaseEulerFoam"},
+     "'friction_fluctuation_strain_rate'"),
 ])
 def test_bad_input_names_the_parameter(override, names):
     with pytest.raises(SceneError, match=re.escape(names)):

@@ -65,7 +65,11 @@ JohnsonJacksonSchaeffer::JohnsonJacksonSchaeffer
     eta_("eta", dimless, coeffDict_),
     p_("p", dimless, coeffDict_),
     phi_("phi", dimless, coeffDict_),
-    alphaDeltaMin_("alphaDeltaMin", dimless, coeffDict_)
+    alphaDeltaMin_("alphaDeltaMin", dimless, coeffDict_),
+    fluctuationStrainRate_
+    (
+        coeffDict_.lookupOrDefault<Switch>("fluctuationStrainRate", false)
+    )
 {
     phi_ *= constant::mathematical::pi/180.0;
 }
@@ -114,7 +118,8 @@ JohnsonJacksonSchaeffer::nu
     const dimensionedScalar& alphaMinFriction,
     const volScalarField& pfByRho,
     const volScalarField&,
-    const volScalarField&,
+    const volScalarField& d,
+    const volScalarField& Theta,
     const volSymmTensorField& D,
     const volVectorField& U
 ) const
@@ -132,6 +137,12 @@ JohnsonJacksonSchaeffer::nu
 
     const scalar sinPhi = sin(phi_.value());
 
+    // Srivastava and Sundaresan (2003): the velocity fluctuations strain the
+    // material too, Theta/d^2 next to the mean strain rate's invariant.
+    // Where the mean flow stops the viscosity stays finite, and it follows
+    // Theta, which diffuses: the friction's response gets a length scale
+    const scalar fluctuation = fluctuationStrainRate_ ? 0.5 : 0.0;
+
     forAll(D, celli)
     {
         if (alphas[celli] > alphaMinFriction.value())
@@ -139,7 +150,11 @@ JohnsonJacksonSchaeffer::nu
             nuf[celli] =
                 0.5*pfByRho[celli]*sinPhi
                /(
-                    sqrt((1.0/3.0)*sqr(tr(D[celli])) - invariantII(D[celli]))
+                    sqrt
+                    (
+                        (1.0/3.0)*sqr(tr(D[celli])) - invariantII(D[celli])
+                      + fluctuation*Theta[celli]/sqr(d[celli])
+                    )
                   + SMALL
                 );
         }
@@ -174,6 +189,8 @@ JohnsonJacksonSchaeffer::read()
     phi_.read(coeffDict_);
     phi_ *= constant::mathematical::pi/180.0;
     alphaDeltaMin_.read(coeffDict_);
+    fluctuationStrainRate_ =
+        coeffDict_.lookupOrDefault<Switch>("fluctuationStrainRate", false);
 
     return true;
 }

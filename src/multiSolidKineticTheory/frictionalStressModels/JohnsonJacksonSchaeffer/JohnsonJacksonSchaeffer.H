@@ -42,11 +42,20 @@ Description
     of phase k. Coefficients (no defaults): Fr [Pa], eta, p, phi [deg],
     alphaDeltaMin, in JohnsonJacksonSchaefferCoeffs.
 
+    With fluctuationStrainRate on (default off), the strain rate in nu also
+    holds the velocity fluctuations' (Srivastava and Sundaresan 2003):
+
+        nu_k = pf_k/rho_k sin(phi)/(2 sqrt(II_D,k + Theta_k/(2 d_k^2)))
+
+    i.e. sqrt(S:S + Theta/d^2) in their notation: the viscosity stays finite
+    where the mean flow stops.
+
     Changes from v1912's
     kineticTheoryModels::frictionalStressModels::JohnsonJacksonSchaeffer:
     pressure, its derivative and the friction switch use the total solids
     fraction instead of the phase's own; nu takes the phase's share of the
-    pressure from the caller. With one granular phase it is the stock model.
+    pressure from the caller; the optional fluctuation strain rate. With one
+    granular phase and fluctuationStrainRate off it is the stock model.
 
 SourceFiles
     JohnsonJacksonSchaeffer.C
@@ -57,6 +66,7 @@ SourceFiles
 #define multiSolidKineticTheoryModels_JohnsonJacksonSchaeffer_H
 
 #include "mixtureFrictionalStressModel.H"
+#include "Switch.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -96,6 +106,10 @@ protected:
 
         //- Lower limit of (alphaMax - alpha_s)
         dimensionedScalar alphaDeltaMin_;
+
+        //- Add the fluctuations' strain rate Theta/d^2 to the mean one in
+        //  the viscosity (Srivastava and Sundaresan 2003); default off
+        Switch fluctuationStrainRate_;
 
 
 public:
@@ -137,6 +151,7 @@ public:
             const volScalarField& pfByRho,
             const volScalarField& pByRho,
             const volScalarField& d,
+            const volScalarField& Theta,
             const volSymmTensorField& D,
             const volVectorField& U
         ) const;

@@ -141,6 +141,7 @@ public:
             const volScalarField& pfByRho,
             const volScalarField& pByRho,
             const volScalarField& d,
+            const volScalarField& Theta,
             const volSymmTensorField& D,
             const volVectorField& U
         ) const = 0;

@@ -64,6 +64,7 @@ Foam::multiSolidKineticTheoryModels::frictionalStressModels::muI::nu
     const volScalarField& pfByRho,
     const volScalarField& pByRho,
     const volScalarField& d,
+    const volScalarField&,
     const volSymmTensorField& D,
     const volVectorField& U
 ) const

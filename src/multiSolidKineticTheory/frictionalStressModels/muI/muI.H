@@ -94,6 +94,7 @@ public:
             const volScalarField& pfByRho,
             const volScalarField& pByRho,
             const volScalarField& d,
+            const volScalarField& Theta,
             const volSymmTensorField& D,
             const volVectorField& U
         ) const;

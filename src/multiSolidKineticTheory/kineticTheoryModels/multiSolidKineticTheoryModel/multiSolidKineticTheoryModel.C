@@ -102,6 +102,7 @@ Foam::RASModels::multiSolidKineticTheoryModel::multiSolidKineticTheoryModel
     alphaMinFriction_("alphaMinFriction", dimless, coeffDict_),
     residualAlpha_("residualAlpha", dimless, coeffDict_),
     maxNut_("maxNut", dimViscosity, 1000, coeffDict_),
+    totalFrictionPressure_(readFrictionPressure(coeffDict_)),
 
     Theta_
     (
@@ -268,13 +269,15 @@ void Foam::RASModels::multiSolidKineticTheoryModel::checkConsistent
          || other.radialModel_->type() != radialModel_->type()
          || other.frictionalStressModel_->type()
          != frictionalStressModel_->type()
+         || other.totalFrictionPressure_ != totalFrictionPressure_
         )
         {
             FatalErrorInFunction
                 << "Granular phases " << phase_.name() << " and "
                 << other.phase_.name() << " must share continuousPhase, "
-                << "alphaMax, alphaMinFriction, radialModel and "
-                << "frictionalStressModel: they are one mixture"
+                << "alphaMax, alphaMinFriction, radialModel, "
+                << "frictionalStressModel and frictionPressure: they are "
+                << "one mixture"
                 << exit(FatalError);
         }
     }
@@ -397,6 +400,25 @@ Foam::dimensionedScalar Foam::RASModels::multiSolidKineticTheoryModel::ePair
 ) const
 {
     return 0.5*(e_ + other.e_);
+}
+
+
+bool Foam::RASModels::multiSolidKineticTheoryModel::readFrictionPressure
+(
+    const dictionary& dict
+)
+{
+    const word pressure
+    (
+        dict.lookupOrDefault<word>("frictionPressure", "frictional")
+    );
+    if (pressure != "frictional" && pressure != "total")
+    {
+        FatalIOErrorInFunction(dict)
+            << "frictionPressure " << pressure
+            << " is not one of (frictional total)" << exit(FatalIOError);
+    }
+    return pressure == "total";
 }
 
 
@@ -532,6 +554,7 @@ bool Foam::RASModels::multiSolidKineticTheoryModel::read()
         e_.readIfPresent(coeffDict());
         alphaMax_.readIfPresent(coeffDict());
         alphaMinFriction_.readIfPresent(coeffDict());
+        totalFrictionPressure_ = readFrictionPressure(coeffDict());
 
         radialModel_->read();
         frictionalStressModel_->read();
@@ -877,13 +900,32 @@ void Foam::RASModels::multiSolidKineticTheoryModel::correct()
         );
         pf_ = alpha/max(alphasTot, residualAlpha_)*pfMixture;
 
+        // The pressure the friction acts on: the phase's share and the
+        // mixture's. With the total pressure the other phases' P_s are those
+        // of their last correct() (lagged by at most one call).
+        volScalarField pFriction("pFriction", pf_);
+        volScalarField pFrictionMixture("pFrictionMixture", pfMixture);
+        if (totalFrictionPressure_)
+        {
+            pFriction += Ps_;
+            const UPtrList<const multiSolidKineticTheoryModel> solids
+            (
+                this->solids()
+            );
+            forAll(solids, n)
+            {
+                pFrictionMixture += (&solids[n] == this ? Ps_ : solids[n].Ps_);
+            }
+        }
+
         nuFric_ = frictionalStressModel_->nu
         (
             alphasTot,
             alphaMinFriction_,
-            pf_/rho,
-            pfMixture/rho,
+            pFriction/rho,
+            pFrictionMixture/rho,
             da,
+            Theta_,
             D,
             U_
         );

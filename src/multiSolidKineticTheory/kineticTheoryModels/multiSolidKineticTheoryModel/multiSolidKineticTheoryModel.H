@@ -57,6 +57,11 @@ Description
       coefficient (registered field Kd.<pair>);
     - frictional stress on alpha_s, shared by alpha_s-fraction: run-time
       selected (mixtureFrictionalStressModel).
+      Its viscosity takes the frictional pressure (frictionPressure
+      frictional, default) or the frictional plus the kinetic-collisional
+      pressure (total; Schneiderbauer et al. 2012), so that a dilating
+      flowing layer, whose load the collisions carry, keeps its friction.
+      The phase pressure in the momentum equations is the same either way.
 
     Particle pressure in the momentum equations. reactingMultiphaseEulerFoam
     applies the phase pressure as pPrime_s grad(alpha_s) on the faces. pPrime_s
@@ -77,6 +82,7 @@ Description
         alphaMinFriction    0.35;    // same for every granular phase
         residualAlpha       1e-4;
         maxNut              1000;    // default
+        frictionPressure    frictional; // default; or total
         dilatationDissipation on;    // default
         radialModel         MaAhmadi;
         frictionalStressModel JohnsonJacksonSchaeffer;
@@ -163,6 +169,12 @@ class multiSolidKineticTheoryModel
 
             //- Upper limit of the kinetic viscosity
             dimensionedScalar maxNut_;
+
+            //- The frictional viscosity acts on pf + P_s instead of pf
+            bool totalFrictionPressure_;
+
+            //- Read frictionPressure (frictional or total)
+            static bool readFrictionPressure(const dictionary& dict);
 
         // Kinetic theory model fields
 
