@@ -12,6 +12,7 @@ Usage::
     python scripts/angle_study.py [--sim-time 20] [--cells 1400] [--only NAME ...]
         [--scene monodisperse] [--solver twoPhaseEulerFoam]
         [-o docs/results/angle_study.csv] [--workdir run/angle_study]
+    python scripts/angle_study.py --markdown docs/results/angle_study_mesh.csv [--only ...]
 """
 
 from __future__ import annotations
@@ -25,10 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
-from postprocess.tables import format_row, write_table
+from postprocess.tables import format_row, read_table, write_table
 from cases.run import run_case
 from cases.scene import load_scene
-from cases.variants import SESSION4_DEFAULTS, case_folder, prepare_case
+from cases.variants import SESSION4_DEFAULTS, SESSION5_DEFAULTS, case_folder, prepare_case
 from postprocess.report import report
 
 #: the mu(I) friction of src/, and its most-used coefficients
@@ -39,44 +40,48 @@ _MU_I_36_60 = {**_MU_I, "friction_angle": 36.0, "friction_angle_fast": 60.0, "fr
 #: monodisperse ones in twoPhaseEulerFoam: rerun those with --solver
 #: twoPhaseEulerFoam); each names them, so that a rerun reproduces its row
 _S4 = SESSION4_DEFAULTS
+#: ... and the variants from "session-5 defaults" to the total-pressure ones
+#: with those of session 5 (all in the N-phase solver unless they say)
+_S5 = SESSION5_DEFAULTS
 _N_PHASE = {"solver": "reactingMultiphaseEulerFoam"}
 _TWO_PHASE = {"solver": "twoPhaseEulerFoam"}
 
 #: name -> scene overrides (on top of the scene table's values)
 VARIANTS: dict[str, dict] = {
     "table defaults": {},
-    "cell-centred momentum": {"face_momentum": False},
+    "session-5 defaults": _S5,
+    "cell-centred momentum": {**_S5, "face_momentum": False},
     "session-4 defaults": _S4,
     # why the size scene (175 + 1000 um at 1760 kg/m3) flows at a third of
     # the monodisperse angle (run with --scene size, except the one-solid
     # ones): each solid alone, one solid split in two phases, and the
     # suspects taken out one at a time
-    "1000 um at 1760 kg/m3": {"phases": [{"name": "particles", "diameter": 1000e-6,
-                                          "density": 1760.0}]},
-    "175 um at 1760 kg/m3": {"phases": [{"name": "particles", "diameter": 175e-6,
-                                         "density": 1760.0}]},
-    "one solid in two phases": {"phases": [
+    "1000 um at 1760 kg/m3": {**_S5, "phases": [
+        {"name": "particles", "diameter": 1000e-6, "density": 1760.0}]},
+    "175 um at 1760 kg/m3": {**_S5, "phases": [
+        {"name": "particles", "diameter": 175e-6, "density": 1760.0}]},
+    "one solid in two phases": {**_S5, "phases": [
         {"name": "small", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5},
         {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]},
-    "500 and 1000 um": {"phases": [
+    "500 and 1000 um": {**_S5, "phases": [
         {"name": "small", "diameter": 500e-6, "density": 1760.0, "fraction": 0.5},
         {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]},
-    "air viscosity 1e-7": {"air_viscosity": 1e-7},
-    "no solid-solid drag": {"solid_solid_drag": False},
-    "Sinclair-Jackson radial function": {"radial_model": "SinclairJackson"},
-    "restitution 0.7": {"restitution": 0.7},
+    "air viscosity 1e-7": {**_S5, "air_viscosity": 1e-7},
+    "no solid-solid drag": {**_S5, "solid_solid_drag": False},
+    "Sinclair-Jackson radial function": {**_S5, "radial_model": "SinclairJackson"},
+    "restitution 0.7": {**_S5, "restitution": 0.7},
     # the default mesh's angle swings where the coarse one's is steady: a
     # rate-strengthening friction (well-posed for moderate I, Barker et al.
     # 2015), or the time step
-    "mu(I) 45-60 deg, I0 0.279": {**_MU_I, "friction_angle_fast": 60.0, "friction_i0": 0.279},
-    "fixed dt 1e-3": {"adjust_time_step": False, "delta_t": 1e-3},
+    "mu(I) 45-60 deg, I0 0.279": {**_S5, **_MU_I},
+    "fixed dt 1e-3": {**_S5, "adjust_time_step": False, "delta_t": 1e-3},
     # ... or the frictional viscosity's unbounded growth as the strain rate
     # vanishes (Schaeffer's nu ~ 1/|D|): a cap (viscoplastic regularisation)
-    "frictional viscosity cap 1 m2/s": {"max_nut": 1.0},
+    "frictional viscosity cap 1 m2/s": {**_S5, "max_nut": 1.0},
     # ... or regularised by the velocity fluctuations' strain rate
     # (Srivastava and Sundaresan 2003), which gives it Theta's length scale
-    "fluctuation strain rate": {"friction_fluctuation_strain_rate": True},
-    "fluctuation strain rate, 50 deg": {"friction_fluctuation_strain_rate": True,
+    "fluctuation strain rate": {**_S5, "friction_fluctuation_strain_rate": True},
+    "fluctuation strain rate, 50 deg": {**_S5, "friction_fluctuation_strain_rate": True,
                                         "friction_angle": 50.0},
     # ... or a friction that dilation cannot unload: the coefficient acts on
     # the frictional plus the kinetic-collisional pressure (Schneiderbauer et
@@ -86,6 +91,9 @@ VARIANTS: dict[str, dict] = {
                                                "friction_pressure": "total"},
     "mu(I) 36-60 deg, I0 0.1, on the total pressure": {**_MU_I_36_60, **_TWO_PHASE,
                                                        "friction_pressure": "total"},
+    # ... and the same in the multi-solid library (the scenes' solver)
+    "Schaeffer 45 deg on the total pressure, N-phase": {**_S5, "friction_pressure": "total"},
+    "mu(I) 36-60 deg, I0 0.1, total pressure, N-phase": {**_MU_I_36_60, "friction_pressure": "total"},
     "stock friction (28.5 deg, 0.5)": {**_S4, "friction_angle": 28.5, "alpha_min_friction": 0.5},
     "friction from 0.35": {**_S4, "alpha_min_friction": 0.35},
     "friction from 0.45": {**_S4, "alpha_min_friction": 0.45},
@@ -148,14 +156,16 @@ def run_variant(name: str, overrides: dict, scene_name: str, cells: int, sim_tim
 def measure_variant(name: str, overrides: dict, case: Path, rc: int = 0) -> dict:
     """The row of a variant's case, from what it has written (a stopped run too)."""
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
-    period = json.loads((case / "scene.json").read_text())["derived"]["period"]
+    scene = json.loads((case / "scene.json").read_text())
+    period = scene["derived"]["period"]
     rows = report(case, maps=False)
     t = np.array([r.time for r in rows])
     late = t >= 0.5 * t[-1]
     angle = np.array([r.angle_deg for r in rows])[late]
     m0 = sum(rows[0].masses.values())
     row = {
-        "variant": name, "overrides": json.dumps(overrides), "status": status["status"] if rc == 0
+        "variant": name, "cells": scene["derived"]["mesh_cells"], "solver": scene["solver"],
+        "overrides": json.dumps(overrides), "status": status["status"] if rc == 0
         else f"{status['status']}: {status['message']}", "sim_time_s": float(t[-1]),
         "angle_mean_deg": float(np.nanmean(angle)), "angle_std_deg": float(np.nanstd(angle)),
         "angle_min_deg": float(np.nanmin(angle)), "angle_max_deg": float(np.nanmax(angle)),
@@ -166,6 +176,31 @@ def measure_variant(name: str, overrides: dict, case: Path, rc: int = 0) -> dict
         "wall_s_per_rev": status["wall_seconds_total"] / status["sim_seconds_total"] * period,
     }
     return row
+
+
+def markdown(tables: list[Path], names: list[str] | None = None) -> str:
+    """The README's table of angle-study CSVs: their rows, or those in ``names``.
+
+    The angle's statistics are those of :func:`measure_variant`, over the
+    second half of each run; "within +-2 deg" is the foundation issue's test.
+    """
+    lines = ["| variant | cells | solver | simulated [s] | angle [deg] | range [deg] "
+             "| max deviation [deg] | within ±2° | wall s/rev |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for table in tables:
+        for r in read_table(table):
+            if names and r["variant"] not in names:
+                continue
+            solver = r.get("solver") or json.loads(r["overrides"]).get("solver", "")
+            deviation = float(r["angle_max_deviation_deg"])
+            scene = r.get("scene", "monodisperse")
+            lines.append(
+                f"| {r['variant']}{'' if scene == 'monodisperse' else f' ({scene} scene)'} | {r.get('cells', '')} | {solver} | "
+                f"{float(r['sim_time_s']):g} | {float(r['angle_mean_deg']):.1f} ± "
+                f"{float(r['angle_std_deg']):.2f} | {float(r['angle_min_deg']):.1f}-"
+                f"{float(r['angle_max_deg']):.1f} | {deviation:.2f} | "
+                f"{'yes' if deviation <= 2.0 else 'no'} | {float(r['wall_s_per_rev']):.0f} |")
+    return "\n".join(lines)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -183,7 +218,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--measure-only", action="store_true",
                         help="run nothing: measure the variants' cases of --workdir as far"
                              " as they got (a stopped study)")
+    parser.add_argument("--markdown", type=Path, nargs="+", metavar="CSV",
+                        help="run nothing: print these tables (of --only's variants) as the"
+                             " README's markdown")
     args = parser.parse_args(argv)
+    if args.markdown:
+        print(markdown(args.markdown, args.only))
+        return 0
     variants = {k: v for k, v in VARIANTS.items() if not args.only or k in args.only}
     if args.measure_only:
         if not args.workdir:

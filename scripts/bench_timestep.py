@@ -9,7 +9,7 @@ health of the run (status, solids mass drift, largest solids fraction).
 Usage::
 
     python scripts/bench_timestep.py [--scene monodisperse] [--cells 5500]
-        [--sim-time 3] [-o docs/results/timestep_bench.csv]
+        [--sim-time 3] [-o docs/results/timestep_bench.csv] [--workdir run/timestep]
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from postprocess.tables import write_table
+from postprocess.tables import format_row, write_table
 from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
@@ -35,6 +35,9 @@ VARIANTS: dict[str, dict] = {
     "maxCo 0.5": {"adjust_time_step": True, "max_co": 0.5, "max_delta_t": 5e-3},
     "maxCo 1": {"adjust_time_step": True, "max_co": 1.0, "max_delta_t": 5e-3},
     "maxCo 2": {"adjust_time_step": True, "max_co": 2.0, "max_delta_t": 1e-2},
+    # past the default's 5e-3 s cap, where the face-momentum bed runs: the
+    # largest step tried
+    "maxCo 4": {"adjust_time_step": True, "max_co": 4.0, "max_delta_t": 2e-2},
 }
 
 
@@ -119,13 +122,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--cells", type=int, default=5500)
     parser.add_argument("--sim-time", type=float, default=3.0, help="simulated seconds per variant")
     parser.add_argument("-o", "--output", type=Path)
+    parser.add_argument("--workdir", type=Path,
+                        help="keep the cases here (default: a temporary folder); a stopped"
+                             " call then resumes them")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory(prefix="bench_dt_") as tmp:
-        rows = bench(args.scene, args.cells, args.sim_time, Path(tmp))
-    keys = list(rows[0])
-    print(" | ".join(keys))
+        workdir = args.workdir or Path(tmp)
+        workdir.mkdir(parents=True, exist_ok=True)
+        rows = bench(args.scene, args.cells, args.sim_time, workdir)
+    print(" | ".join(rows[0]))
     for r in rows:
-        print(" | ".join(f"{r[k]:.4g}" if isinstance(r[k], float) else str(r[k]) for k in keys))
+        print(format_row(r, 4))
     if args.output:
         write_table(args.output, rows)
     return 0

@@ -30,6 +30,16 @@ COLUMNS = (
 )
 
 
+def friction_label(settings: dict) -> str:
+    """The friction law of a summary's settings, e.g. "mu(I) 36-60 deg, I0 0.1, on pf+Ps, from 0.25"."""
+    start = f"from {settings['alpha_min_friction']:g}"
+    on = " on pf+Ps" if settings.get("friction_pressure") == "total" else ""
+    if settings.get("frictional_stress_model") == "muI":
+        return (f"mu(I) {settings['friction_angle']:g}-{settings['friction_angle_fast']:g} deg,"
+                f" I0 {settings['friction_i0']:g},{on} {start}")
+    return f"{settings['friction_angle']:g} deg{on} {start}"
+
+
 def rows(results: Path) -> list[list[str]]:
     out = []
     for path in sorted(results.glob("*/summary.json")):
@@ -40,7 +50,7 @@ def rows(results: Path) -> list[list[str]]:
         s["solver"] = {"twoPhaseEulerFoam": "two-phase", "reactingMultiphaseEulerFoam": "N-phase"}[
             settings.get("solver") or "twoPhaseEulerFoam"]
         s["momentum"] = "faces" if settings.get("face_momentum") else "cells"
-        s["friction"] = f"{settings['friction_angle']:g} deg from {settings['alpha_min_friction']:g}"
+        s["friction"] = friction_label(settings)
         s["angle_range"] = f"{s['angle_deg_min']:.1f}-{s['angle_deg_max']:.1f}"
         out.append([fmt.format(s[key]) for key, _, fmt in COLUMNS])
     return out

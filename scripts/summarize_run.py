@@ -79,6 +79,8 @@ def summarize(case: Path, out: Path) -> dict:
         "settings": {k: scene.get(k) for k in ("solver", "delta_t", "adjust_time_step", "max_co",
                                            "max_delta_t", "face_momentum", "friction_angle",
                                            "alpha_min_friction", "frictional_stress_model",
+                                           "friction_angle_fast", "friction_i0",
+                                           "friction_pressure",
                                            "radial_model", "restitution", "fill",
                                            "initial_state", "air_equation_of_state", "n_procs")},
         "phases": scene["phases"],

@@ -78,6 +78,16 @@ def test_results_table_lists_every_committed_summary(capsys):
     assert all(line.count("|") == lines[0].count("|") for line in lines)
 
 
+def test_results_table_names_the_friction_law():
+    import results_table
+
+    old = {"friction_angle": 40.0, "alpha_min_friction": 0.35}  # before the model was recorded
+    assert results_table.friction_label(old) == "40 deg from 0.35"
+    mu_i = {"frictional_stress_model": "muI", "friction_angle": 36.0, "friction_angle_fast": 60.0,
+            "friction_i0": 0.1, "friction_pressure": "total", "alpha_min_friction": 0.25}
+    assert results_table.friction_label(mu_i) == "mu(I) 36-60 deg, I0 0.1, on pf+Ps from 0.25"
+
+
 def test_an_incompletely_written_time_is_set_aside(tmp_path):
     from cases.run import set_aside_incomplete, written_times
 

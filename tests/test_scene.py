@@ -39,8 +39,9 @@ def test_every_scene_of_the_table_is_valid():
     ({"friction_angle_fast": 20.0}, "'friction_angle_fast'"),
     ({"friction_i0": 0.0}, "'friction_i0'"),
     ({"friction_pressure": "kinetic"}, "'friction_pressure'"),
-    ({"friction_pressure": "total", "solver": "twoPhaseEulerFoam"}, "'friction_pressure'"),
-    ({"friction_fluctuation_strain_rate": True, "solver": "twoPhaseEulerFoam"},
+    ({"friction_pressure": "total", "solver": "twoPhaseEulerFoam",
+      "frictional_stress_model": "JohnsonJacksonSchaeffer"}, "'friction_pressure'"),
+    ({"friction_fluctuation_strain_rate": True, "frictional_stress_model": "muI"},
      "'friction_fluctuation_strain_rate'"),
 ])
 def test_bad_input_names_the_parameter(override, names):
@@ -77,7 +78,12 @@ def test_generated_dictionaries_carry_the_scene_values(tmp_path):
     coeffs = kt["kineticTheoryCoeffs"]
     assert coeffs["equilibrium"] is False
     assert coeffs["e"] == pytest.approx(0.8)
-    assert coeffs["frictionalStressModel"] == "JohnsonJacksonSchaeffer"
+    assert coeffs["frictionalStressModel"] == scene.frictional_stress_model == "muI"
+    assert coeffs["JohnsonJacksonSchaefferCoeffs"]["phi"] == pytest.approx(scene.friction_angle)
+    mu_i = coeffs["muICoeffs"]
+    assert mu_i["phi2"] == pytest.approx(scene.friction_angle_fast)
+    assert mu_i["I0"] == pytest.approx(scene.friction_i0)
+    assert mu_i["pressure"] == scene.friction_pressure == "total"
     for field in (f"U.{phase.name}", "U.air"):
         wall = FoamFile(case / "0.orig" / field)["boundaryField"]["wall"]
         assert wall["type"] == "rotatingWallVelocity"

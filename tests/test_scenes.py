@@ -33,6 +33,12 @@ def test_generated_dictionaries_carry_the_table_values(name, tmp_path):
         assert coeffs["alphaMax"] == pytest.approx(scene.alpha_max)
         assert coeffs["alphaMinFriction"] == pytest.approx(scene.alpha_min_friction)
         assert coeffs["radialModel"] == scene.radial_model
+        assert coeffs["frictionalStressModel"] == scene.frictional_stress_model
+        assert coeffs["muICoeffs"]["I0"] == pytest.approx(scene.friction_i0)
+        assert coeffs["JohnsonJacksonSchaefferCoeffs"]["phi"] == pytest.approx(
+            scene.friction_angle)
+        if scene.solver == "reactingMultiphaseEulerFoam":
+            assert coeffs["frictionPressure"] == scene.friction_pressure
         wall = FoamFile(case / "0.orig" / f"U.{p.name}")["boundaryField"]["wall"]
         assert wall["omega"] == pytest.approx(scene.omega)
     control = FoamFile(case / "system" / "controlDict")
