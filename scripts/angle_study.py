@@ -91,6 +91,12 @@ VARIANTS: dict[str, dict] = {
                                                "friction_pressure": "total"},
     "mu(I) 36-60 deg, I0 0.1, on the total pressure": {**_MU_I_36_60, **_TWO_PHASE,
                                                        "friction_pressure": "total"},
+    # larger steps with the table's friction: the error side of the time
+    # step benchmark (scripts/bench_timestep.py)
+    "maxCo 2, max dt 1e-2": {"max_co": 2.0, "max_delta_t": 1e-2},
+    "maxCo 4, max dt 2e-2": {"max_co": 4.0, "max_delta_t": 2e-2},
+    "max dt 2.5e-3": {"max_delta_t": 2.5e-3},
+    "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
     # ... and the same in the multi-solid library (the scenes' solver)
     "Schaeffer 45 deg on the total pressure, N-phase": {**_S5, "friction_pressure": "total"},
     "mu(I) 36-60 deg, I0 0.1, total pressure, N-phase": {**_MU_I_36_60, "friction_pressure": "total"},

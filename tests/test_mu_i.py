@@ -41,7 +41,10 @@ def one_step(tmp: Path, name: str, **overrides):
                         solver="twoPhaseEulerFoam", alpha_max=ALPHA_MAX,
                         alpha_min_friction=ALPHA_MIN_FRICTION, friction_fr=FR, friction_eta=ETA,
                         friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
-                        friction_angle=PHI, **overrides)
+                        friction_angle=PHI,
+                        # the Schaeffer friction on pf alone unless a run names another
+                        **{"frictional_stress_model": "JohnsonJacksonSchaeffer",
+                           "friction_pressure": "frictional", **overrides})
 
 
 @pytest.fixture(scope="module")

@@ -58,7 +58,10 @@ def closure_run(tmp: Path, name: str, **overrides):
                 {"name": "large", "diameter": 1000e-6, "density": 3000.0, "fraction": 0.5}],
         restitution=E, alpha_max=ALPHA_MAX, alpha_min_friction=ALPHA_MIN_FRICTION,
         friction_fr=FR, friction_eta=ETA, friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
-        solid_friction_coefficient=FRICTION_CFR, **overrides)
+        solid_friction_coefficient=FRICTION_CFR,
+        # the Schaeffer friction on pf alone unless a test names another
+        **{"frictional_stress_model": "JohnsonJacksonSchaeffer",
+           "friction_pressure": "frictional", **overrides})
 
     # The exchange coefficient is evaluated before the step's pressure
     # correction has made the random velocities solenoidal: the prescribed
@@ -222,10 +225,14 @@ def test_three_phase_bed_settles_without_overpacking(tmp_path):
     """A well-mixed bed of 175 and 1000 um settling in a closed box for 1 s."""
     nx, ny, w, h = 8, 16, 0.04, 0.08
     # friction from 0.35 (the table's value when this test was written): each
-    # phase alone (0.25-0.27) stays below it, the total (0.5) above
+    # phase alone (0.25-0.27) stays below it, the total (0.5) above. The
+    # Schaeffer viscosity on pf alone, as then: on the total pressure the
+    # viscosity is larger and the bed compacts more slowly (0.5200 in 1 s)
     case = box_case(tmp_path, "settle", nx=nx, ny=ny, length=w, height=h,
                     end_time=1.0, write_interval=0.1, max_delta_t=2e-3,
-                    alpha_min_friction=ALPHA_MIN_FRICTION)
+                    alpha_min_friction=ALPHA_MIN_FRICTION,
+                    frictional_stress_model="JohnsonJacksonSchaeffer",
+                    friction_pressure="frictional")
     y = (np.arange(nx * ny) // nx + 0.5) * h / ny
     total = np.where(y < 0.5 * h, 0.5, 0.0)
     _write(case, "alpha.small", 0.5 * total)
