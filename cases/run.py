@@ -334,7 +334,8 @@ def _is_time(name: str, t: float) -> bool:
 
 def run_case(case: Path, resume: bool = True, end_time: float | None = None,
              progress_every: float = 10.0, out=sys.stdout,
-             note: Callable[[], str] | None = None, align_writes: bool = True) -> int:
+             note: Callable[[], str] | None = None, align_writes: bool = True,
+             eta_end: float | None = None) -> int:
     """Run (or resume) the solver of a generated case; return 0 on success.
 
     Parameters
@@ -349,6 +350,10 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
         Seconds between progress lines.
     note : callable, optional
         Text appended to each progress line (e.g. the latest mixing index).
+    eta_end : float, optional
+        The simulated time the progress line's ETA counts to, when it is not
+        this call's end (a run driven in stretches, :mod:`cases.steady`,
+        gives its cap); the line then names it.
     align_writes : bool
         Keep the written times on the case's write grid (multiples of
         ``writeInterval``) and write the end time. OpenFOAM counts write
@@ -487,7 +492,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                 now = time.monotonic()
                 if status.steps and now - last_print >= progress_every:
                     last_print = now
-                    _progress(status, now - t0, dt, out, note)
+                    _progress(status, now - t0, dt, out, note, eta_end)
         except KeyboardInterrupt:
             # SIGUSR1 = the case's stopAtWriteNowSignal: write, then stop.
             os.killpg(proc.pid, signal.SIGUSR1)
@@ -519,7 +524,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                            stderr=subprocess.STDOUT, check=False)
     status_path.write_text(json.dumps({**asdict(status), "revolutions": status.revolutions},
                                       indent=2) + "\n")
-    _progress(status, status.wall_seconds, dt, out, note)
+    _progress(status, status.wall_seconds, dt, out, note, eta_end)
     if status.status != "finished":
         print(f"{case.name}: {status.status.upper()}: {status.message}\n"
               f"  the written times are kept (latest: {written_times(case)[-1:]});"
@@ -529,12 +534,14 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
 
 
 def _progress(status: RunStatus, wall: float, dt: float, out,
-              note: Callable[[], str] | None = None) -> None:
+              note: Callable[[], str] | None = None, eta_end: float | None = None) -> None:
     done = status.sim_time - status.start_time
-    left = status.end_time - status.sim_time
+    end = status.end_time if eta_end is None else eta_end
+    left = max(end - status.sim_time, 0.0)
     rate = wall / done if done > 0 else math.nan   # wall s per simulated s
     eta = rate * left if done > 0 else math.nan
     print(f"  t = {status.sim_time:9.4f} s  rev {status.revolutions:6.3f}"
           f"  dt = {dt:.2e} s  steps {status.steps:7d}  wall {_format_seconds(wall)}"
           f"  {rate * status.period:8.0f} s/rev  ETA {_format_seconds(eta)}"
+          + (f" (to {end:g} s)" if eta_end is not None else "")
           + (f"  {note()}" if note else ""), file=out, flush=True)

@@ -89,7 +89,9 @@ def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY
             _record(case, steady_state_time_s=math.nan, stopped_because="cap")
             return 0
         target = min(latest + check_revolutions * period, cap)
-        rc = run_case(case, end_time=target, progress_every=progress_every, out=out, note=note)
+        # the ETA to the cap: the stretch's own end is only the next check
+        rc = run_case(case, end_time=target, progress_every=progress_every, out=out, note=note,
+                      eta_end=cap)
         if rc != 0:
             return rc
 

@@ -47,6 +47,9 @@ def test_stops_at_the_cap_and_resumes_to_it(tmp_path, coarse_case):
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     assert status["stopped_because"] == "cap" and status["sim_time"] == pytest.approx(0.4)
     assert (case / "postProcessing" / "indices.csv").exists()
+    # run in two stretches of 0.2 s, each progress line's ETA counts to the cap
+    lines = [ln for ln in out.getvalue().splitlines() if ln.lstrip().startswith("t =")]
+    assert lines and all("(to 0.4 s)" in ln for ln in lines), lines
     # a second call finds the cap reached and runs nothing
     out = io.StringIO()
     assert run_to_steady(case, out=out) == 0
