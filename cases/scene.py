@@ -154,6 +154,9 @@ class Scene:
     n_outer_correctors: int = 3
     n_correctors: int = 1
     n_alpha_subcycles: int = 2
+    #: absolute tolerance of the final p_rgh solve: GAMG stalls at a round-off
+    #: floor that grows with the cell count (1000 iterations a solve below it)
+    pressure_tolerance: float = 1e-7
     #: written to PIMPLE, but neither v1912 multiphase Euler solver reads it
     #: (the speed study measured bit-identical fields): no effect
     momentum_predictor: bool = False
@@ -386,7 +389,8 @@ def validate(scene: Scene) -> None:
     _positive(scene, "drum_diameter", "rpm", "gravity", "alpha_max", "end_time", "delta_t",
               "max_co", "max_delta_t", "write_interval", "air_viscosity", "cells",
               "n_procs", "n_outer_correctors", "n_correctors", "n_alpha_subcycles",
-              "monitor_interval", "mesh_ring_progression", "theta_initial", "max_nut")
+              "monitor_interval", "mesh_ring_progression", "theta_initial", "max_nut",
+              "pressure_tolerance")
     if not 0.0 < scene.alpha_initial < scene.alpha_max < 1.0:
         raise SceneError("parameters 'alpha_initial' < 'alpha_max' < 1 are required, got"
                          f" {scene.alpha_initial} and {scene.alpha_max}")

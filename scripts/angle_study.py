@@ -100,6 +100,9 @@ VARIANTS: dict[str, dict] = {
     # ... and the same in the multi-solid library (the scenes' solver)
     "Schaeffer 45 deg on the total pressure, N-phase": {**_S5, "friction_pressure": "total"},
     "mu(I) 36-60 deg, I0 0.1, total pressure, N-phase": {**_MU_I_36_60, "friction_pressure": "total"},
+    # the same on the fine mesh, whose pressure solve stalls above 1e-7
+    "mu(I) 36-60 deg, I0 0.1, total pressure, N-phase, p tolerance 1e-6": {
+        **_MU_I_36_60, "friction_pressure": "total", "pressure_tolerance": 1e-6},
     "stock friction (28.5 deg, 0.5)": {**_S4, "friction_angle": 28.5, "alpha_min_friction": 0.5},
     "friction from 0.35": {**_S4, "alpha_min_friction": 0.35},
     "friction from 0.45": {**_S4, "alpha_min_friction": 0.45},

@@ -31,6 +31,7 @@ def test_every_scene_of_the_table_is_valid():
     ({"phases": [{"name": "p", "diameter": 1e-3}]}, "'phases[0].density'"),
     ({"phases": [{"name": "p", "diameter": 1e-3, "density": 1.0, "colour": 1}]}, "'phases[0].colour'"),
     ({"cells": 300}, "'cells'"),
+    ({"pressure_tolerance": 0.0}, "'pressure_tolerance'"),
     ({"cells": 5500.5}, "'cells'"),
     ({"fil": 0.2}, "'fil'"),
     ({"fill_definition": "weight"}, "'fill_definition'"),

@@ -44,6 +44,8 @@ def test_generated_dictionaries_carry_the_table_values(name, tmp_path):
     control = FoamFile(case / "system" / "controlDict")
     assert control["endTime"] == pytest.approx(scene.end_time)
     assert control["application"] == scene.solver
+    solvers = FoamFile(case / "system" / "fvSolution")["solvers"]
+    assert solvers["p_rgh"]["tolerance"] == pytest.approx(scene.pressure_tolerance)
     if scene.solver == "reactingMultiphaseEulerFoam":
         assert phases["referencePhase"] == "air"
         assert "libmultiSolidKineticTheory.so" in str(control["libs"])
