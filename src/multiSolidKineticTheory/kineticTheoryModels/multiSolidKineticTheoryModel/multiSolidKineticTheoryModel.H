@@ -94,7 +94,8 @@ Description
     friction see every granular phase (above); viscosity, conductivity and
     granular pressure are the Gidaspow/Lun forms only (the scenes need no
     others), written in place; the dilatation term of the dissipation is
-    added.
+    added; the frictional viscosity may act on the total pressure
+    (frictionPressure total), which v1912 has not.
 
 SourceFiles
     multiSolidKineticTheoryModel.C
