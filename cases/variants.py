@@ -20,21 +20,20 @@ from cases.generate import generate, read_scene
 from cases.scene import Scene
 
 
-#: The scene table's defaults up to session 4, where they have changed since:
-#: the studies measured under them (``scripts/angle_study.py``,
-#: ``scripts/speed_error.py``) pin them, so that their tables stay
-#: reproducible whatever the table says now. (The monodisperse scene ran in
-#: twoPhaseEulerFoam then; the bidisperse scenes in reactingMultiphaseEulerFoam.)
-SESSION4_DEFAULTS = {"face_momentum": False, "friction_angle": 40.0, "alpha_min_friction": 0.35,
-                     "frictional_stress_model": "JohnsonJacksonSchaeffer",
-                     "friction_pressure": "frictional", "friction_angle_fast": 60.0,
-                     "friction_i0": 0.279}
-
-#: ... and those of session 5 (face momentum, the Schaeffer friction of 45
-#: deg on the frictional pressure alone), which its studies pin likewise
+#: The scene table's defaults of session 5 where they have changed since
+#: (face momentum, the Schaeffer friction of 45 deg on the frictional
+#: pressure alone): the studies measured under them
+#: (``scripts/angle_study.py``, ``scripts/speed_error.py``) pin them, so that
+#: their tables stay reproducible whatever the table says now.
 SESSION5_DEFAULTS = {"frictional_stress_model": "JohnsonJacksonSchaeffer",
                      "friction_angle": 45.0, "friction_pressure": "frictional",
                      "friction_angle_fast": 60.0, "friction_i0": 0.279}
+
+#: ... and those of session 4: cell-centred momentum, 40 deg from 0.35. (The
+#: monodisperse scene ran in twoPhaseEulerFoam then; the bidisperse scenes in
+#: reactingMultiphaseEulerFoam.)
+SESSION4_DEFAULTS = {**SESSION5_DEFAULTS, "face_momentum": False, "friction_angle": 40.0,
+                     "alpha_min_friction": 0.35}
 
 
 def case_folder(workdir: Path, name: str) -> Path:

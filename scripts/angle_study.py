@@ -11,7 +11,7 @@ Usage::
 
     python scripts/angle_study.py [--sim-time 20] [--cells 1400] [--only NAME ...]
         [--scene monodisperse] [--solver twoPhaseEulerFoam]
-        [-o docs/results/angle_study.csv] [--workdir run/angle_study]
+        [-o docs/results/angle_study.csv [--append]] [--workdir run/angle_study]
     python scripts/angle_study.py --markdown docs/results/angle_study_mesh.csv [--only ...]
 """
 
@@ -36,13 +36,14 @@ from postprocess.report import report
 _MU_I = {"frictional_stress_model": "muI"}
 _MU_I_36_60 = {**_MU_I, "friction_angle": 36.0, "friction_angle_fast": 60.0, "friction_i0": 0.1}
 
-#: every variant below "session-4 defaults" ran with those defaults (and the
-#: monodisperse ones in twoPhaseEulerFoam: rerun those with --solver
-#: twoPhaseEulerFoam); each names them, so that a rerun reproduces its row
+#: Each variant names the defaults it was measured with, so that a rerun
+#: reproduces its row whatever the table says now: session 4's (the
+#: monodisperse rows ran in twoPhaseEulerFoam: rerun those with --solver
+#: twoPhaseEulerFoam), session 5's, or session 6's (mu(I) on the total
+#: pressure, the table's since). Unpinned: "table defaults" only.
 _S4 = SESSION4_DEFAULTS
-#: ... and the variants from "session-5 defaults" to the total-pressure ones
-#: with those of session 5 (all in the N-phase solver unless they say)
 _S5 = SESSION5_DEFAULTS
+_S6 = {**_MU_I_36_60, "friction_pressure": "total"}
 _N_PHASE = {"solver": "reactingMultiphaseEulerFoam"}
 _TWO_PHASE = {"solver": "twoPhaseEulerFoam"}
 
@@ -81,28 +82,23 @@ VARIANTS: dict[str, dict] = {
     # ... or regularised by the velocity fluctuations' strain rate
     # (Srivastava and Sundaresan 2003), which gives it Theta's length scale
     "fluctuation strain rate": {**_S5, "friction_fluctuation_strain_rate": True},
-    "fluctuation strain rate, 50 deg": {**_S5, "friction_fluctuation_strain_rate": True,
-                                        "friction_angle": 50.0},
     # ... or a friction that dilation cannot unload: the coefficient acts on
     # the frictional plus the kinetic-collisional pressure (Schneiderbauer et
-    # al. 2012; the two-phase library's muI), constant or rising with I
+    # al. 2012), constant or rising with I, in the two-phase library's muI
+    # and in the multi-solid library (the scenes' solver)
     "Schaeffer 45 deg on the total pressure": {**_MU_I, **_TWO_PHASE, "friction_angle": 45.0,
                                                "friction_angle_fast": 45.0,
                                                "friction_pressure": "total"},
-    "mu(I) 36-60 deg, I0 0.1, on the total pressure": {**_MU_I_36_60, **_TWO_PHASE,
-                                                       "friction_pressure": "total"},
-    # larger steps with the table's friction: the error side of the time
-    # step benchmark (scripts/bench_timestep.py)
-    "maxCo 2, max dt 1e-2": {"max_co": 2.0, "max_delta_t": 1e-2},
-    "maxCo 4, max dt 2e-2": {"max_co": 4.0, "max_delta_t": 2e-2},
-    "max dt 2.5e-3": {"max_delta_t": 2.5e-3},
-    "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
-    # ... and the same in the multi-solid library (the scenes' solver)
-    "Schaeffer 45 deg on the total pressure, N-phase": {**_S5, "friction_pressure": "total"},
-    "mu(I) 36-60 deg, I0 0.1, total pressure, N-phase": {**_MU_I_36_60, "friction_pressure": "total"},
+    "mu(I) 36-60 deg, I0 0.1, on the total pressure": {**_S6, **_TWO_PHASE},
+    "mu(I) 36-60 deg, I0 0.1, total pressure, N-phase": _S6,
     # the same on the fine mesh, whose pressure solve stalls above 1e-7
     "mu(I) 36-60 deg, I0 0.1, total pressure, N-phase, p tolerance 1e-6": {
-        **_MU_I_36_60, "friction_pressure": "total", "pressure_tolerance": 1e-6},
+        **_S6, "pressure_tolerance": 1e-6},
+    # the time step's error on the angle (its cost: scripts/bench_timestep.py)
+    "maxCo 2, max dt 1e-2": {**_S6, "max_co": 2.0, "max_delta_t": 1e-2},
+    "maxCo 4, max dt 2e-2": {**_S6, "max_co": 4.0, "max_delta_t": 2e-2},
+    "max dt 2.5e-3": {**_S6, "max_delta_t": 2.5e-3},
+    "fixed dt 1e-3 (study)": {**_S6, "adjust_time_step": False, "delta_t": 1e-3},
     "stock friction (28.5 deg, 0.5)": {**_S4, "friction_angle": 28.5, "alpha_min_friction": 0.5},
     "friction from 0.35": {**_S4, "alpha_min_friction": 0.35},
     "friction from 0.45": {**_S4, "alpha_min_friction": 0.45},
@@ -173,7 +169,8 @@ def measure_variant(name: str, overrides: dict, case: Path, rc: int = 0) -> dict
     angle = np.array([r.angle_deg for r in rows])[late]
     m0 = sum(rows[0].masses.values())
     row = {
-        "variant": name, "cells": scene["derived"]["mesh_cells"], "solver": scene["solver"],
+        "scene": scene["name"], "variant": name, "cells": scene["derived"]["mesh_cells"],
+        "solver": scene["solver"],
         "overrides": json.dumps(overrides), "status": status["status"] if rc == 0
         else f"{status['status']}: {status['message']}", "sim_time_s": float(t[-1]),
         "angle_mean_deg": float(np.nanmean(angle)), "angle_std_deg": float(np.nanstd(angle)),
@@ -203,8 +200,9 @@ def markdown(tables: list[Path], names: list[str] | None = None) -> str:
             solver = r.get("solver") or json.loads(r["overrides"]).get("solver", "")
             deviation = float(r["angle_max_deviation_deg"])
             scene = r.get("scene", "monodisperse")
+            variant = r["variant"] + ("" if scene == "monodisperse" else f" ({scene} scene)")
             lines.append(
-                f"| {r['variant']}{'' if scene == 'monodisperse' else f' ({scene} scene)'} | {r.get('cells', '')} | {solver} | "
+                f"| {variant} | {r.get('cells', '')} | {solver} | "
                 f"{float(r['sim_time_s']):g} | {float(r['angle_mean_deg']):.1f} ± "
                 f"{float(r['angle_std_deg']):.2f} | {float(r['angle_min_deg']):.1f}-"
                 f"{float(r['angle_max_deg']):.1f} | {deviation:.2f} | "
@@ -227,6 +225,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--measure-only", action="store_true",
                         help="run nothing: measure the variants' cases of --workdir as far"
                              " as they got (a stopped study)")
+    parser.add_argument("--append", action="store_true",
+                        help="add the rows to --output, replacing those of the same scene,"
+                             " variant and cell count, instead of rewriting it")
     parser.add_argument("--markdown", type=Path, nargs="+", metavar="CSV",
                         help="run nothing: print these tables (of --only's variants) as the"
                              " README's markdown")
@@ -243,7 +244,7 @@ def main(argv: list[str] | None = None) -> int:
         for row in rows:
             print(format_row(row, 4), flush=True)
         if args.output:
-            write_table(args.output, rows)
+            _write(args.output, rows, args.append)
         return 0
     rows = []
     with tempfile.TemporaryDirectory(prefix="angle_") as tmp:
@@ -259,8 +260,17 @@ def main(argv: list[str] | None = None) -> int:
             rows.append(row)
             print(format_row(row, 4), flush=True)
     if args.output:
-        write_table(args.output, rows)
+        _write(args.output, rows, args.append)
     return 0
+
+
+def _write(path: Path, rows: list[dict], append: bool) -> None:
+    """Write ``rows`` to ``path``; with ``append``, over the rows of the same scene, variant and cells."""
+    def key(r):
+        return r.get("scene", "monodisperse"), r["variant"], str(r.get("cells", ""))
+    new = {key(r) for r in rows}
+    kept = [r for r in read_table(path) if key(r) not in new] if append and path.exists() else []
+    write_table(path, kept + rows)
 
 
 if __name__ == "__main__":

@@ -31,7 +31,7 @@ COLUMNS = (
 
 
 def friction_label(settings: dict) -> str:
-    """The friction law of a summary's settings, e.g. "mu(I) 36-60 deg, I0 0.1, on pf+Ps, from 0.25"."""
+    """The friction law of a summary's settings, e.g. "mu(I) 36-60 deg, I0 0.1, on pf+Ps from 0.25"."""
     start = f"from {settings['alpha_min_friction']:g}"
     on = " on pf+Ps" if settings.get("friction_pressure") == "total" else ""
     if settings.get("frictional_stress_model") == "muI":

@@ -11,6 +11,12 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
+
+#: the Schaeffer friction on the frictional pressure alone: the closure and
+#: settling tests written for it pin it (the table's default is mu(I) on the
+#: total pressure since session 6)
+SCHAEFFER_ON_PF = {"frictional_stress_model": "JohnsonJacksonSchaeffer",
+                   "friction_pressure": "frictional"}
 # scripts/ holds drivers that tests exercise too (stability, benchmarks)
 sys.path.insert(0, str(ROOT / "scripts"))
 

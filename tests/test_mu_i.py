@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import ktgf_reference as ref
-from conftest import one_step_box, requires_openfoam
+from conftest import SCHAEFFER_ON_PF, one_step_box, requires_openfoam
 
 pytestmark = requires_openfoam
 
@@ -41,10 +41,7 @@ def one_step(tmp: Path, name: str, **overrides):
                         solver="twoPhaseEulerFoam", alpha_max=ALPHA_MAX,
                         alpha_min_friction=ALPHA_MIN_FRICTION, friction_fr=FR, friction_eta=ETA,
                         friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
-                        friction_angle=PHI,
-                        # the Schaeffer friction on pf alone unless a run names another
-                        **{"frictional_stress_model": "JohnsonJacksonSchaeffer",
-                           "friction_pressure": "frictional", **overrides})
+                        friction_angle=PHI, **{**SCHAEFFER_ON_PF, **overrides})
 
 
 @pytest.fixture(scope="module")

@@ -18,7 +18,7 @@ import pytest
 from foamlib import FoamFieldFile
 
 import ktgf_reference as ref
-from conftest import box_case, one_step_box, requires_openfoam, run
+from conftest import SCHAEFFER_ON_PF, box_case, one_step_box, requires_openfoam, run
 
 pytestmark = requires_openfoam
 
@@ -59,9 +59,7 @@ def closure_run(tmp: Path, name: str, **overrides):
         restitution=E, alpha_max=ALPHA_MAX, alpha_min_friction=ALPHA_MIN_FRICTION,
         friction_fr=FR, friction_eta=ETA, friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
         solid_friction_coefficient=FRICTION_CFR,
-        # the Schaeffer friction on pf alone unless a test names another
-        **{"frictional_stress_model": "JohnsonJacksonSchaeffer",
-           "friction_pressure": "frictional", **overrides})
+        **{**SCHAEFFER_ON_PF, **overrides})
 
     # The exchange coefficient is evaluated before the step's pressure
     # correction has made the random velocities solenoidal: the prescribed
@@ -230,9 +228,7 @@ def test_three_phase_bed_settles_without_overpacking(tmp_path):
     # viscosity is larger and the bed compacts more slowly (0.5200 in 1 s)
     case = box_case(tmp_path, "settle", nx=nx, ny=ny, length=w, height=h,
                     end_time=1.0, write_interval=0.1, max_delta_t=2e-3,
-                    alpha_min_friction=ALPHA_MIN_FRICTION,
-                    frictional_stress_model="JohnsonJacksonSchaeffer",
-                    friction_pressure="frictional")
+                    alpha_min_friction=ALPHA_MIN_FRICTION, **SCHAEFFER_ON_PF)
     y = (np.arange(nx * ny) // nx + 0.5) * h / ny
     total = np.where(y < 0.5 * h, 0.5, 0.0)
     _write(case, "alpha.small", 0.5 * total)

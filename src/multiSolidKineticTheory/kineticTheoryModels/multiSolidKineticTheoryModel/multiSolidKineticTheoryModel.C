@@ -902,7 +902,8 @@ void Foam::RASModels::multiSolidKineticTheoryModel::correct()
 
         // The pressure the friction acts on: the phase's share and the
         // mixture's. With the total pressure the other phases' P_s are those
-        // of their last correct() (lagged by at most one call).
+        // of their last correct() (lagged by at most one call); this
+        // phase's is the one just computed.
         volScalarField pFriction("pFriction", pf_);
         volScalarField pFrictionMixture("pFrictionMixture", pfMixture);
         if (totalFrictionPressure_)
@@ -914,7 +915,7 @@ void Foam::RASModels::multiSolidKineticTheoryModel::correct()
             );
             forAll(solids, n)
             {
-                pFrictionMixture += (&solids[n] == this ? Ps_ : solids[n].Ps_);
+                pFrictionMixture += solids[n].Ps_;
             }
         }
 
