@@ -37,8 +37,8 @@ Cases live in ``--workdir`` and resume when the script is run again.
 
 Usage::
 
-    python scripts/speed_error.py [--workdir run/speed_error] [--jobs 2]
-        [--only NAME ...] [--horizon 10] [-o docs/results/speed_error.csv]
+    python scripts/speed_error.py [--defaults current|session4] [--workdir DIR]
+        [--jobs 2] [--only NAME ...] [--horizon 10] [-o docs/results/speed_error.csv]
 """
 
 from __future__ import annotations
@@ -56,7 +56,7 @@ import numpy as np
 
 from cases.run import run_case
 from cases.scene import load_scene
-from cases.variants import SESSION4_DEFAULTS, case_folder, prepare_case
+from cases.variants import SESSION4_DEFAULTS, SESSION5_DEFAULTS, case_folder, prepare_case
 from postprocess.tables import write_table
 from stability import check, healthy
 
@@ -66,8 +66,9 @@ REFERENCE = "reference: maxCo 0.1"
 #: the model and loop variants keep the scene's time step (maxCo 1,
 #: maxDeltaT 5e-3), "maxCo 1 (scene)":
 #: the reference and the study's setting first (the longest), then the
-#: time step and mesh, then the model and loop variants; the 22000-cell
-#: run last, the one to leave out when short of time (``--only``).
+#: time step and mesh, then the model and loop variants; the slowest last
+#: (no solid-solid drag: a step of 2e-4 s; 22000 cells: 5.5 times the
+#: step's cost), the ones to leave out when short of time (``--only``).
 VARIANTS: dict[str, dict] = {
     REFERENCE: {"max_co": 0.1},
     "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
@@ -76,35 +77,48 @@ VARIANTS: dict[str, dict] = {
     "maxCo 1, maxDeltaT 1e-2": {"max_delta_t": 1e-2},
     "1400 cells": {"cells": 1400},
     "1400 cells, maxCo 2, maxDeltaT 2e-2": {"cells": 1400, "max_co": 2.0, "max_delta_t": 2e-2},
-    "mixture-referenced p_rgh": {"buoyancy_reference": "mixture"},
-    "equilibrium Theta": {"equilibrium": True},
-    "no solid-solid drag": {"solid_solid_drag": False},
+    "1 outer corrector": {"n_outer_correctors": 1},
+    "2 outer correctors": {"n_outer_correctors": 2},
     "upwind": {"alpha_scheme": "upwind", "u_scheme": "upwind",
                "theta_scheme": "upwind"},
     "maxCo 0.5": {"max_co": 0.5},
     "maxCo 0.25": {"max_co": 0.25},
+    "equilibrium Theta": {"equilibrium": True},
+    "mixture-referenced p_rgh": {"buoyancy_reference": "mixture"},
+    # the friction of session 5 (Schaeffer, 45 deg, on pf alone), with the
+    # current defaults otherwise
+    "Schaeffer 45 deg on pf": dict(SESSION5_DEFAULTS),
+    "alphaMinFriction 0.5": {"alpha_min_friction": 0.5},
     # (a no-op in reactingMultiphaseEulerFoam, whose v1912 sources never read
     # momentumPredictor: measured bit-identical to the default; kept as the proof)
     "momentum predictor": {"momentum_predictor": True},
-    "1 outer corrector": {"n_outer_correctors": 1},
-    "alphaMinFriction 0.5": {"alpha_min_friction": 0.5},
+    "no solid-solid drag": {"solid_solid_drag": False},
     "22000 cells": {"cells": 22000},
 }
 STUDY = "fixed dt 1e-3 (study)"
+#: The scene defaults a table is measured under (``--defaults``): the
+#: table's current defaults, or those of session 4 (cell-centred momentum,
+#: Schaeffer 40 deg from 0.35 on pf, a first step of 1e-3 s), under which
+#: docs/results/speed_error_session4.csv was measured; pinned, so that a
+#: rerun or a new variant stays comparable with it.
+DEFAULTS: dict[str, dict] = {
+    "current": {},
+    "session4": {**SESSION4_DEFAULTS, "delta_t": 1e-3},
+}
+#: where each defaults' cases and table go unless told
+OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),
+           "session4": (Path("run/speed_error"), Path("docs/results/speed_error_session4.csv"))}
 #: bump when measure() changes: cached measures of another version are redone
 MEASURE_VERSION = 4
 LACEY_TOL = 0.02
 MAP_TOL = 0.05
 
 
-def variant_scene(name: str, horizon: float, write_interval: float):
-    """The scene of variant ``name``."""
-    # Every variant of the table ran with the scenes' defaults of session 4,
-    # and a first step of 1e-3 s (the scenes' until then). Kept, so that a
-    # rerun or a new variant stays comparable with them.
+def variant_scene(name: str, horizon: float, write_interval: float,
+                  defaults: str = "current"):
+    """The scene of variant ``name`` under the scene defaults ``defaults``."""
     return load_scene(SCENE, end_time=horizon, write_interval=write_interval,
-                      stop_when_steady=False,
-                      **{**SESSION4_DEFAULTS, "delta_t": 1e-3, **VARIANTS[name]})
+                      stop_when_steady=False, **{**DEFAULTS[defaults], **VARIANTS[name]})
 
 
 def _run(args: tuple[str, str, float]) -> tuple[str, int]:
@@ -310,7 +324,11 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--workdir", type=Path, default=Path("run/speed_error"))
+    parser.add_argument("--defaults", choices=sorted(DEFAULTS), default="current",
+                        help="the scene defaults the variants change (default: %(default)s)")
+    parser.add_argument("--workdir", type=Path,
+                        help="where the cases live (default: run/speed_error_current, or"
+                             " run/speed_error for --defaults session4)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--only", nargs="*", help="variant names (the reference is always run)")
     parser.add_argument("--reference", default=REFERENCE,
@@ -320,10 +338,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--window-start", type=float, default=4.0,
                         help="start of the averaging window [s]")
     parser.add_argument("--write-interval", type=float, default=0.25)
-    parser.add_argument("-o", "--output", type=Path, default=Path("docs/results/speed_error.csv"))
+    parser.add_argument("-o", "--output", type=Path,
+                        help="the CSV; the plot beside it (default: docs/results/speed_error.csv,"
+                             " or speed_error_session4.csv for --defaults session4)")
     parser.add_argument("--report-only", action="store_true",
                         help="tabulate what has run, run nothing")
     args = parser.parse_args(argv)
+    args.workdir = args.workdir or OUTPUTS[args.defaults][0]
+    args.output = args.output or OUTPUTS[args.defaults][1]
     unknown = [n for n in [*(args.only or []), args.reference] if n not in VARIANTS]
     if unknown:
         parser.error(f"unknown variant {unknown[0]!r}; known: {', '.join(VARIANTS)}")
@@ -357,7 +379,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     meshed: dict[int, Path] = {}
     for name in names:      # mesh and initialise here, run in the pool
-        scene = variant_scene(name, args.horizon, args.write_interval)
+        scene = variant_scene(name, args.horizon, args.write_interval, args.defaults)
         prepare_case(scene, cases[name], meshed.get(scene.cells))
         meshed.setdefault(scene.cells, cases[name])
     failed = []

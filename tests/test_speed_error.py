@@ -22,6 +22,20 @@ def test_pareto_front_keeps_only_undominated_variants():
     assert speed_error.pareto(rows) == {"cheap, bad", "dear, good", "middle"}
 
 
+def test_variants_change_the_named_defaults_only():
+    """--defaults session4 pins that session's scene defaults under every variant."""
+    from cases.scene import load_scene
+
+    now = speed_error.variant_scene("maxCo 1 (scene)", 10.0, 0.25)
+    assert now == load_scene("size", end_time=10.0, write_interval=0.25, stop_when_steady=False)
+    old = speed_error.variant_scene("maxCo 0.5", 10.0, 0.25, "session4")
+    assert (old.face_momentum, old.friction_angle, old.delta_t, old.max_co) == (False, 40.0, 1e-3, 0.5)
+    assert old.frictional_stress_model == "JohnsonJacksonSchaeffer"
+    schaeffer = speed_error.variant_scene("Schaeffer 45 deg on pf", 10.0, 0.25)
+    assert (schaeffer.friction_angle, schaeffer.friction_pressure) == (45.0, "frictional")
+    assert schaeffer.face_momentum is True
+
+
 @requires_openfoam
 @pytest.mark.openfoam
 def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypatch):
