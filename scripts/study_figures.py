@@ -10,7 +10,8 @@ from 0 to alphaMax, real cell polygons):
   (columns) (Figs 6-7).
 
 Table (``study_vs_ours.csv``, also printed as Markdown): per scene, what the
-study reports and what our run shows: revolutions run, final Lacey and Poole
+study reports and what our run shows (``verdict``: mixed or segregated by
+the Lacey index, and where the small (or, at one size, the light) phase sits), revolutions run, final Lacey and Poole
 indices, the radial segregation index (positive: the small phase nearer the
 core of the bed), the large phase's depth below the surface against the
 small phase's, steady-state time and tau (from ``drum-post indices``).
@@ -56,6 +57,39 @@ STUDY = {
 }
 
 
+#: a bed whose Lacey index is at least this is called mixed in ``verdict``
+#: (1: random mixture, 0: fully segregated); below it, segregated
+LACEY_MIXED = 0.95
+
+
+def verdict(row: dict) -> str:
+    """What our run shows, in the words of the study's conclusions.
+
+    Mixed or segregated by the Lacey index against :data:`LACEY_MIXED`,
+    and where the small (or light) phase sits by the sign of the radial
+    segregation index, each with its number.
+    """
+    lacey, radial = row["lacey"], row["radial_segregation"]
+    if not math.isfinite(lacey):
+        return "-"
+    state = "mixed" if lacey >= LACEY_MIXED else "segregated"
+    if not math.isfinite(radial):
+        return f"{state} (Lacey {lacey:.2f})"
+    where = "nearer the bed's core" if radial > 0 else "nearer the surface and wall"
+    return f"{state} (Lacey {lacey:.2f}); the small (or light) phase {where} (radial {radial:+.3f})"
+
+
+def fill_effect(rows: list[dict]) -> str:
+    """The spread of the final Lacey index over the fill scenes that ran."""
+    fills = {r["scene"]: r["lacey"] for r in rows
+             if r["scene"].startswith("fill") and math.isfinite(r["lacey"])}
+    if len(fills) < 2:
+        return f"fill: {len(fills)} of 3 fill scenes ran; no comparison yet"
+    lo, hi = min(fills.values()), max(fills.values())
+    return (f"fill: the final Lacey index spans {lo:.3f}-{hi:.3f} (spread {hi - lo:.3f})"
+            f" over {', '.join(sorted(fills))}")
+
+
 def _ours(case_dir: Path) -> dict:
     row: dict = {"revolutions": math.nan, "lacey": math.nan, "poole": math.nan,
                  "radial_segregation": math.nan, "depth_small": math.nan,
@@ -97,19 +131,21 @@ def study_figures(cases_dir: Path, out: Path) -> list[dict]:
         else:
             print(f"{figure}: none of {', '.join(scenes)} has run")
     rows = [{"scene": s, "study": STUDY[s], **_ours(cases_dir / s)} for s in STUDY]
+    for row in rows:
+        row["ours"] = verdict(row)
     write_table(out / "study_vs_ours.csv", rows)
     return rows
 
 
 def markdown(rows: list[dict]) -> str:
-    head = ("| scene | study | revolutions | Lacey | Poole | radial segregation |"
+    head = ("| scene | study | ours | revolutions | Lacey | Poole | radial segregation |"
             " steady from [s] | tau [s] | run |")
-    lines = [head, "|" + "---|" * 9]
+    lines = [head, "|" + "---|" * 10]
     for r in rows:
-        lines.append(f"| {r['scene']} | {r['study']} | {r['revolutions']:.2f} | {r['lacey']:.3f}"
-                     f" | {r['poole']:.3f} | {r['radial_segregation']:+.3f}"
+        lines.append(f"| {r['scene']} | {r['study']} | {r['ours']} | {r['revolutions']:.2f}"
+                     f" | {r['lacey']:.3f} | {r['poole']:.3f} | {r['radial_segregation']:+.3f}"
                      f" | {r['steady_state_time_s']:.0f} | {r['tau_s']:.0f} | {r['run']} |")
-    return "\n".join(lines)
+    return "\n".join(lines) + f"\n\n{fill_effect(rows)} (the study: little effect)"
 
 
 def main(argv: list[str] | None = None) -> int:

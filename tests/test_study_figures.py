@@ -10,9 +10,25 @@ import pytest
 
 from conftest import requires_openfoam, run
 
-pytestmark = [requires_openfoam, pytest.mark.openfoam]
 
 
+def test_verdict_names_the_state_and_the_side_with_their_numbers():
+    from study_figures import fill_effect, verdict
+
+    nan = math.nan
+    assert verdict({"lacey": 0.62, "radial_segregation": 0.041}) == (
+        "segregated (Lacey 0.62); the small (or light) phase nearer the bed's core (radial +0.041)")
+    assert verdict({"lacey": 0.99, "radial_segregation": -0.01}).startswith("mixed (Lacey 0.99);")
+    assert "surface" in verdict({"lacey": 0.99, "radial_segregation": -0.01})
+    assert verdict({"lacey": nan, "radial_segregation": nan}) == "-"
+    rows = [{"scene": "fill10", "lacey": 0.80}, {"scene": "fill15", "lacey": 0.85},
+            {"scene": "fill20", "lacey": nan}, {"scene": "size", "lacey": 0.1}]
+    assert "0.800-0.850 (spread 0.050)" in fill_effect(rows)
+    assert "1 of 3" in fill_effect(rows[1:])
+
+
+@requires_openfoam
+@pytest.mark.openfoam
 def test_figures_and_table_from_what_has_run(tmp_path, coarse_case):
     from cases.generate import generate
     from cases.scene import load_scene
