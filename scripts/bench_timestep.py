@@ -10,6 +10,7 @@ Usage::
 
     python scripts/bench_timestep.py [--scene monodisperse] [--cells 5500]
         [--sim-time 3] [-o docs/results/timestep_bench.csv] [--workdir run/timestep]
+    python scripts/bench_timestep.py --markdown -o docs/results/timestep_bench.csv
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from postprocess.tables import format_row, write_table
+from postprocess.tables import format_row, read_table, write_table
 from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
@@ -116,6 +117,29 @@ def profile_split(case: Path, time: float, top: int = 6) -> str:
     return "; ".join(f"{d} {100 * t / main:.0f}%" for t, d in parts) if main else "empty"
 
 
+def _setting(name: str) -> str:
+    """A variant's time-step setting in words; "(default)" for the scenes' own."""
+    from cases.scene import Scene
+
+    o = VARIANTS.get(name, {})
+    if not o.get("adjust_time_step", True):
+        return name
+    cap = f"{o['max_delta_t']:.0e}".replace("e-0", "e-")
+    default = (o["max_co"], o["max_delta_t"]) == (Scene.max_co, Scene.max_delta_t)
+    return f"{name}, maxDeltaT {cap}" + (" (default)" if default else "")
+
+
+def markdown(table: Path) -> str:
+    """The README's table of a benchmark CSV."""
+    lines = ["| setting | steps | mean dt | wall s / revolution | speed-up | solids mass drift"
+             " | max solids |", "|---|---|---|---|---|---|---|"]
+    for r in read_table(table):
+        lines.append(f"| {_setting(r['variant'])} | {r['steps']} | {float(r['mean_dt_s']):.1e} s"
+                     f" | {float(r['wall_s_per_rev']):.0f} | {float(r['speed_up_vs_fixed']):.1f}"
+                     f" | {float(r['mass_drift']):.1e} | {float(r['max_solids']):.3f} |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scene", default="monodisperse")
@@ -125,7 +149,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workdir", type=Path,
                         help="keep the cases here (default: a temporary folder); a stopped"
                              " call then resumes them")
+    parser.add_argument("--markdown", action="store_true",
+                        help="run nothing: print the table of --output as the README's markdown")
     args = parser.parse_args(argv)
+    if args.markdown:
+        if not (args.output and args.output.exists()):
+            parser.error("--markdown needs an existing --output")
+        print(markdown(args.output))
+        return 0
     with tempfile.TemporaryDirectory(prefix="bench_dt_") as tmp:
         workdir = args.workdir or Path(tmp)
         workdir.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,24 @@
+"""The benchmark scripts' README tables, from their CSVs (no OpenFOAM run)."""
+
+from __future__ import annotations
+
+from postprocess.tables import write_table
+
+
+def test_timestep_markdown_names_each_setting_and_marks_the_default(tmp_path, capsys):
+    from bench_timestep import main
+
+    rows = [
+        {"variant": "fixed dt 1e-3 (study)", "steps": 3000, "mean_dt_s": 1e-3,
+         "wall_s_per_rev": 5394.8, "mass_drift": -4.1e-16, "max_solids": 0.55,
+         "speed_up_vs_fixed": 1.0},
+        {"variant": "maxCo 1", "steps": 616, "mean_dt_s": 4.87e-3, "wall_s_per_rev": 900.2,
+         "mass_drift": -6.2e-16, "max_solids": 0.55, "speed_up_vs_fixed": 5.993},
+    ]
+    table = tmp_path / "bench.csv"
+    write_table(table, rows)
+    assert main(["--markdown", "-o", str(table)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[2] == ("| fixed dt 1e-3 (study) | 3000 | 1.0e-03 s | 5395 | 1.0 | -4.1e-16"
+                        " | 0.550 |")
+    assert lines[3].startswith("| maxCo 1, maxDeltaT 5e-3 (default) | 616 | 4.9e-03 s | 900 | 6.0 |")
