@@ -335,7 +335,7 @@ def _is_time(name: str, t: float) -> bool:
 def run_case(case: Path, resume: bool = True, end_time: float | None = None,
              progress_every: float = 10.0, out=sys.stdout,
              note: Callable[[], str] | None = None, align_writes: bool = True,
-             eta_end: float | None = None) -> int:
+             eta_end: float | tuple[float, ...] | None = None) -> int:
     """Run (or resume) the solver of a generated case; return 0 on success.
 
     Parameters
@@ -350,10 +350,10 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
         Seconds between progress lines.
     note : callable, optional
         Text appended to each progress line (e.g. the latest mixing index).
-    eta_end : float, optional
-        The simulated time the progress line's ETA counts to, when it is not
-        this call's end (a run driven in stretches, :mod:`cases.steady`,
-        gives its cap); the line then names it.
+    eta_end : float or tuple of float, optional
+        The simulated time(s) the progress line's ETA counts to, when it is
+        not this call's end (a run driven in stretches, :mod:`cases.steady`,
+        gives its earliest stop and its cap); the line then names each.
     align_writes : bool
         Keep the written times on the case's write grid (multiples of
         ``writeInterval``) and write the end time. OpenFOAM counts write
@@ -409,7 +409,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                     _set_write_interval(case, interval or grid)
                     rc = run_case(case, resume=True, end_time=stop,
                                   progress_every=progress_every, out=out, note=note,
-                                  align_writes=False)
+                                  align_writes=False, eta_end=eta_end)
                     if rc:
                         return rc
             finally:
@@ -534,14 +534,20 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
 
 
 def _progress(status: RunStatus, wall: float, dt: float, out,
-              note: Callable[[], str] | None = None, eta_end: float | None = None) -> None:
+              note: Callable[[], str] | None = None,
+              eta_end: float | tuple[float, ...] | None = None) -> None:
     done = status.sim_time - status.start_time
-    end = status.end_time if eta_end is None else eta_end
-    left = max(end - status.sim_time, 0.0)
     rate = wall / done if done > 0 else math.nan   # wall s per simulated s
-    eta = rate * left if done > 0 else math.nan
+
+    def eta(end: float) -> str:
+        return _format_seconds(rate * max(end - status.sim_time, 0.0) if done > 0 else math.nan)
+
+    if eta_end is None:
+        etas = eta(status.end_time)
+    else:
+        ends = (eta_end,) if isinstance(eta_end, (int, float)) else eta_end
+        etas = ", ".join(f"{eta(end)} (to {end:g} s)" for end in ends)
     print(f"  t = {status.sim_time:9.4f} s  rev {status.revolutions:6.3f}"
           f"  dt = {dt:.2e} s  steps {status.steps:7d}  wall {_format_seconds(wall)}"
-          f"  {rate * status.period:8.0f} s/rev  ETA {_format_seconds(eta)}"
-          + (f" (to {end:g} s)" if eta_end is not None else "")
+          f"  {rate * status.period:8.0f} s/rev  ETA {etas}"
           + (f"  {note()}" if note else ""), file=out, flush=True)

@@ -89,9 +89,12 @@ def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY
             _record(case, steady_state_time_s=math.nan, stopped_because="cap")
             return 0
         target = min(latest + check_revolutions * period, cap)
-        # the ETA to the cap: the stretch's own end is only the next check
+        # the ETAs to the earliest stop (min_revolutions) and to the cap: the
+        # stretch's own end is only the next check
+        earliest = scene.min_revolutions * period
+        ends = (earliest, cap) if latest < earliest < cap else (cap,)
         rc = run_case(case, end_time=target, progress_every=progress_every, out=out, note=note,
-                      eta_end=cap)
+                      eta_end=ends)
         if rc != 0:
             return rc
 

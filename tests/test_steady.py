@@ -38,16 +38,20 @@ def test_stops_once_lacey_is_steady(tmp_path, coarse_case):
     assert status["sim_time"] == pytest.approx(1.0)
     assert status["steady_state_time_s"] == pytest.approx(0.0)
     assert "Lacey steady" in out.getvalue()
+    # the ETAs count to the earliest stop (1 revolution) and to the cap
+    lines = [ln for ln in out.getvalue().splitlines() if ln.lstrip().startswith("t =")]
+    assert lines and all("(to 1 s), " in ln and ln.count("(to 3 s)") == 1 for ln in lines), lines
 
 
 def test_stops_at_the_cap_and_resumes_to_it(tmp_path, coarse_case):
     case = _case(tmp_path, coarse_case, end_time=0.4, write_interval=0.1)
     out = io.StringIO()
-    assert run_to_steady(case, check_revolutions=0.2 / 30, out=out) == 0
+    assert run_to_steady(case, check_revolutions=0.15 / 30, out=out) == 0
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     assert status["stopped_because"] == "cap" and status["sim_time"] == pytest.approx(0.4)
     assert (case / "postProcessing" / "indices.csv").exists()
-    # run in two stretches of 0.2 s, each progress line's ETA counts to the cap
+    # run in stretches of 0.15 s, off the 0.1 s write grid (each then runs in
+    # pieces), and every progress line's ETA counts to the cap
     lines = [ln for ln in out.getvalue().splitlines() if ln.lstrip().startswith("t =")]
     assert lines and all("(to 0.4 s)" in ln for ln in lines), lines
     # a second call finds the cap reached and runs nothing
