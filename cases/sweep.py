@@ -23,7 +23,10 @@ truth) and run through their own ``Allrun`` by foamlib's
 once) or, with ``--slurm``, :class:`~foamlib.AsyncSlurmFoamCase`. A failed
 case is recorded with its log tail and the others go on; a second invocation
 skips the cases that finished (and those that failed, unless asked to retry
-them) and resumes the interrupted ones.
+them) and resumes the interrupted ones. ``results.csv`` has a row per case
+(axis values, status, wall time, final angle and, for two solids, final
+indices, steady-state time and tau); ``comparison/`` the montage of the
+finished cases' maps and the L1/L2 differences of every pair.
 
 Command line::
 
@@ -198,6 +201,7 @@ DONE, FAILED = ("finished",), ("failed", "diverged")
 def run_sweep(sweep: Sweep, slurm: bool = False, retry_failed: bool = False, out=None) -> Path:
     """Generate what is missing, run what has not finished, write results.csv.
 
+    Then the comparison of the finished cases (:func:`write_comparison`).
     Finished cases are skipped; failed or diverged ones too unless
     ``retry_failed``; interrupted ones resume from their latest time.
     """
@@ -215,11 +219,13 @@ def run_sweep(sweep: Sweep, slurm: bool = False, retry_failed: bool = False, out
         print(f"sweep {sweep.spec_path.name}: {len(sweep.cases)} cases, {len(todo)} to run,"
               f" {sweep.max_parallel} at once, in {sweep.output}", file=out, flush=True)
     errors = asyncio.run(_run_all(sweep, todo, slurm)) if todo else {}
-    return write_results(sweep, errors)
+    table = write_results(sweep, errors)
+    write_comparison(sweep, out)
+    return table
 
 
 def write_results(sweep: Sweep, errors: dict[str, str] | None = None) -> Path:
-    """One row per case: axis values, status, wall time, final bed measures."""
+    """One row per case: axis values, status, wall time, final bed measures and indices."""
     errors = errors or {}
     rows = []
     for point in sweep.cases:
@@ -238,5 +244,59 @@ def write_results(sweep: Sweep, errors: dict[str, str] | None = None) -> Path:
             last = list(csv.DictReader(open(bed)))[-1:]
             if last:
                 row.update(angle_deg=last[0]["angle_deg"], max_solids=last[0]["max_solids"])
+        row.update(_final_indices(path))
         rows.append(row)
     return write_table(sweep.output / "results.csv", rows)
+
+
+def _final_indices(case: Path) -> dict[str, Any]:
+    """A two-solid case's final indices, steady-state time and tau (drum-post indices)."""
+    pp = case / "postProcessing"
+    values: dict[str, Any] = {}
+    if (pp / "indices.csv").exists():
+        last = list(csv.DictReader(open(pp / "indices.csv")))[-1:]
+        if last:
+            values.update({k: last[0].get(k) for k in ("lacey", "poole", "radial_segregation")})
+    if (pp / "indices_summary.json").exists():
+        summary = json.loads((pp / "indices_summary.json").read_text())
+        values["steady_state_time_s"] = summary["steady_state_time_s"]["lacey"]
+        values["tau_s"] = summary["tau"]["tau_s"] if summary["tau"]["fitted"] else None
+    return values
+
+
+def write_comparison(sweep: Sweep, out=None) -> Path | None:
+    """The finished cases' maps side by side, and the differences of every pair.
+
+    Writes ``comparison/montage.png`` (a row per case in the sweep's order,
+    a column per solid phase, one colour scale, the axis values in the
+    panel titles) and ``comparison/pairs.csv`` (L1 and L2 of each solid's
+    alpha and of the composition x for every pair, at each case's latest
+    time: :func:`postprocess.compare.compare`). Returns the folder, or None
+    while no case has finished.
+    """
+    from postprocess.compare import compare, montage
+    from postprocess.io import CaseError, DrumCase
+
+    done = [p for p in sweep.cases
+            if case_status(sweep.output / p.name)["status"] in DONE]
+    if not done:
+        return None
+    folder = sweep.output / "comparison"
+    cases = {p.name: DrumCase(sweep.output / p.name) for p in done}
+    try:
+        montage(list(cases.values()), folder / "montage.png", label_keys=list(sweep.axes))
+    except CaseError as err:
+        print(f"sweep {sweep.spec_path.name}: no montage ({err})", file=out)
+    rows = []
+    for a, b in itertools.combinations(cases, 2):
+        ta, tb = cases[a].times()[-1], cases[b].times()[-1]
+        try:
+            differences = compare(cases[a], cases[b], ta, tb)
+        except CaseError as err:    # e.g. no shared solid phase
+            print(f"sweep {sweep.spec_path.name}: {a} against {b} not compared ({err})", file=out)
+            continue
+        rows.extend({"case_a": a, "case_b": b, "time_a": ta, "time_b": tb, "field": d.field,
+                     "l1": d.l1, "l2": d.l2, "on": d.on} for d in differences)
+    if rows:
+        write_table(folder / "pairs.csv", rows)
+    return folder

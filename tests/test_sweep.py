@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import io
 
 import pytest
@@ -73,7 +74,15 @@ write_interval = 0.01
         if name != broken:
             assert rows[name]["status"] == "finished", rows[name]
             assert float(rows[name]["sim_time_s"]) == pytest.approx(0.02)
-    logs = {p: p.stat().st_mtime for p in (tmp_path / "out").glob("*/log.twoPhaseEulerFoam")}
+    # the finished cases side by side, and their one pair's differences
+    assert (tmp_path / "out" / "comparison" / "montage.png").stat().st_size > 10_000
+    pairs = list(csv.DictReader(open(tmp_path / "out" / "comparison" / "pairs.csv")))
+    assert [(r["case_a"], r["case_b"], r["field"]) for r in pairs] == [
+        ("fill0.1_theta_schemelimitedLinear_1", "fill0.15_theta_schemelimitedLinear_1",
+         "alpha.particles")]
+    assert 0 < float(pairs[0]["l1"]) <= float(pairs[0]["l2"])   # fills differ; L1 <= L2
+    logs = {p: p.stat().st_mtime for p in (tmp_path / "out").glob("*/log.reactingMultiphaseEulerFoam")}
+    assert len(logs) == 3
     out = io.StringIO()
     run_sweep(load_sweep(path), out=out)
     assert "0 to run" in out.getvalue()
@@ -100,3 +109,18 @@ def test_the_segregation_sweep_expands_to_named_three_phase_cases():
     phases = {p.name: p for p in case.scene.phases}
     assert phases["caco3"].diameter == 300e-6 and phases["al2o3"].density == 1760.0
     assert case.scene.solver == "reactingMultiphaseEulerFoam" and case.scene.fill == 0.2
+
+
+def test_results_carry_a_two_solid_case_s_final_indices(tmp_path):
+    from cases.sweep import _final_indices
+
+    pp = tmp_path / "postProcessing"
+    pp.mkdir()
+    (pp / "indices.csv").write_text("time,lacey,poole,radial_segregation\n"
+                                    "0,1.0,1.0,0.0\n30,0.71,2.5,0.04\n")
+    (pp / "indices_summary.json").write_text(json.dumps(
+        {"steady_state_time_s": {"lacey": 12.0}, "tau": {"fitted": False, "tau_s": 3.0}}))
+    assert _final_indices(tmp_path) == {"lacey": "0.71", "poole": "2.5",
+                                        "radial_segregation": "0.04",
+                                        "steady_state_time_s": 12.0, "tau_s": None}
+    assert _final_indices(tmp_path / "nothing") == {}
