@@ -119,7 +119,8 @@ def multiphase_values(scene: Scene) -> dict[str, str]:
     granular phase (or pair of granular phases) and joined.
     """
     blocks = TEMPLATES / scene.solver / "_blocks"
-    base = {k: _foam(getattr(scene, k)) for k in ("alpha_max", "solid_friction_coefficient")}
+    base = {k: _foam(getattr(scene, k)) for k in ("alpha_max", "solid_friction_coefficient",
+                                                 "solid_hindrance_coefficient")}
 
     def each(block: str, values: list[dict[str, str]]) -> str:
         src = blocks / block

@@ -132,6 +132,9 @@ class Scene:
     dilatation_dissipation: bool = True
     solid_solid_drag: bool = True
     solid_friction_coefficient: float = 0.0
+    #: C_hind [s/m2] of the solid-solid exchange's hindrance term C_hind p_f
+    #: (Gera et al. 2004): locks the solids together where the bed is packed
+    solid_hindrance_coefficient: float = 0.0
     air_viscosity: float = 1.84e-5
     air_equation_of_state: str = "adiabaticPerfectFluid"
     # numerics
@@ -369,9 +372,10 @@ def validate(scene: Scene) -> None:
         if getattr(scene, key) not in allowed:
             raise SceneError(f"parameter '{key}' = {getattr(scene, key)!r} is not available"
                              f" with {scene.solver}; choose one of {allowed}")
-    if scene.solid_friction_coefficient < 0:
-        raise SceneError("parameter 'solid_friction_coefficient' must not be negative, got"
-                         f" {scene.solid_friction_coefficient}")
+    for key in ("solid_friction_coefficient", "solid_hindrance_coefficient"):
+        if getattr(scene, key) < 0:
+            raise SceneError(f"parameter '{key}' must not be negative, got"
+                             f" {getattr(scene, key)}")
     names = [p.name for p in scene.phases]
     if len(set(names)) != len(names):
         raise SceneError(f"parameter 'phases': phase names repeat: {names}")

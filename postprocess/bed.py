@@ -17,6 +17,13 @@ active-layer thickness
     the depth at which the solids velocity component along the surface
     changes sign, from the downhill flow of the surface layer to the uphill
     motion of the bed carried by the drum.
+passive rotation
+    Each solid phase's velocity along the drum's rotation in the passive
+    bed, over the solid-body speed omega r: 1 for a packed bed that turns
+    with the drum, the same for every phase. Sampled on the radius through
+    the bed's deepest point (towards the solids' centroid), between
+    ``band`` times R from the axis, within ``half_width`` times R of that
+    radius, where the total solids fraction is above the surface threshold.
 """
 
 from __future__ import annotations
@@ -176,3 +183,42 @@ def _surface_offset(depth: np.ndarray, a: np.ndarray, threshold: float, first: i
 def solids_mass(alpha: np.ndarray, density: float, volumes: np.ndarray) -> float:
     """Mass of one solid phase: sum of alpha rho V [kg]."""
     return float(np.sum(alpha * density * volumes))
+
+
+def passive_rotation(centres: np.ndarray, weights: np.ndarray, solids: np.ndarray,
+                     velocities: dict[str, np.ndarray], omega: float, radius: float,
+                     band: tuple[float, float] = (0.825, 0.975),
+                     half_width: float = 0.05) -> dict[str, float]:
+    """Each phase's passive-bed speed over the drum's (see the module docstring).
+
+    Parameters
+    ----------
+    centres, weights : ndarray
+        Cell centres (n, 2 or 3) [m] and volumes (or areas) (n,).
+    solids : ndarray
+        Total solids fraction (n,).
+    velocities : dict of str to ndarray
+        Each phase's cell velocities (n, 2 or 3) [m/s].
+    omega : float
+        The drum's angular speed [rad/s], positive counter-clockwise.
+    radius : float
+        The drum's radius [m].
+    """
+    xy = np.asarray(centres)[:, :2]
+    w = solids * weights
+    if w.sum() <= 0:
+        raise BedError("no solids in the drum")
+    centroid = (xy * w[:, None]).sum(axis=0) / w.sum()
+    d = centroid / np.linalg.norm(centroid)
+    r = np.linalg.norm(xy, axis=1)
+    off_line = np.abs(xy[:, 0] * d[1] - xy[:, 1] * d[0])
+    sel = ((xy @ d > 0) & (off_line < half_width * radius) & (r > band[0] * radius)
+           & (r < band[1] * radius) & (solids > SURFACE_THRESHOLD))
+    if not sel.any():
+        raise BedError("no packed cells on the radius through the bed's deepest point")
+    # each cell's own counter-clockwise tangent, so that solid-body rotation is exactly 1
+    tangent = np.column_stack([-xy[sel, 1], xy[sel, 0]]) / r[sel, None]
+    return {name: float(np.mean(np.sum(np.asarray(u)[sel, :2] * tangent, axis=1)
+                                / (omega * r[sel])))
+            for name, u in velocities.items()}
+

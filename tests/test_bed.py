@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from postprocess.bed import BedError, BedSampler, solids_mass
+from postprocess.bed import BedError, BedSampler, passive_rotation, solids_mass
 
 R = 0.2
 
@@ -65,3 +65,20 @@ def test_empty_drum_is_a_clear_error():
 
 def test_solids_mass():
     assert solids_mass(np.array([0.5, 0.25]), 2000.0, np.array([1e-3, 2e-3])) == pytest.approx(2.0)
+
+
+def test_passive_rotation_of_a_bed_turning_with_and_behind_the_drum():
+    radius, omega = 0.2, 0.21
+    x, y = np.meshgrid(np.linspace(-radius, radius, 121), np.linspace(-radius, radius, 121))
+    xy = np.column_stack([x.ravel(), y.ravel()])
+    xy = xy[np.hypot(xy[:, 0], xy[:, 1]) < radius]
+    # a bed in the lower right, as a counter-clockwise drum lifts it
+    solids = np.where(xy[:, 1] < -0.12 + 0.3 * xy[:, 0], 0.55, 0.0)
+    body = omega * np.column_stack([-xy[:, 1], xy[:, 0]])
+    out = passive_rotation(xy, np.ones(len(xy)), solids,
+                           {"with": body, "behind": 0.6 * body, "still": 0 * body},
+                           omega, radius)
+    assert out == pytest.approx({"with": 1.0, "behind": 0.6, "still": 0.0})
+    with pytest.raises(BedError):
+        passive_rotation(xy, np.ones(len(xy)), 0 * solids, {"with": body}, omega, radius)
+

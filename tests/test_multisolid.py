@@ -59,7 +59,7 @@ def closure_run(tmp: Path, name: str, **overrides):
         restitution=E, alpha_max=ALPHA_MAX, alpha_min_friction=ALPHA_MIN_FRICTION,
         friction_fr=FR, friction_eta=ETA, friction_p=P_EXP, friction_alpha_delta_min=DELTA_MIN,
         solid_friction_coefficient=FRICTION_CFR,
-        **{**SCHAEFFER_ON_PF, **overrides})
+        **{**SCHAEFFER_ON_PF, "solid_hindrance_coefficient": 0.0, **overrides})
 
     # The exchange coefficient is evaluated before the step's pressure
     # correction has made the random velocities solenoidal: the prescribed
@@ -95,6 +95,18 @@ def closure_case_fluctuation(tmp_path_factory):
     """The same step with Theta/d^2 in the frictional strain rate (Srivastava-Sundaresan)."""
     return closure_run(tmp_path_factory.mktemp("closures_fsr"), "closures_fsr",
                        friction_angle=PHI, friction_fluctuation_strain_rate=True)
+
+
+#: the hindrance coefficient of the closure box [s/m2]: large, so that it
+#: dominates K_ls where the box is packed
+C_HIND = 1e5
+
+
+@pytest.fixture(scope="module")
+def closure_case_hindrance(tmp_path_factory):
+    """The same step with the solid-solid hindrance term (Gera et al. 2004)."""
+    return closure_run(tmp_path_factory.mktemp("closures_hind"), "closures_hind",
+                       friction_angle=PHI, solid_hindrance_coefficient=C_HIND)
 
 
 @pytest.fixture(scope="module")
@@ -202,6 +214,28 @@ def test_solid_solid_exchange(closure_case):
     wrong = expected * (l.density * l.diameter**3 + s.density * s.diameter**3) / (
         l.density * (l.diameter**3 + s.diameter**3))
     assert np.max(np.abs(wrong / expected - 1)) > 1e-3
+
+
+def test_solid_solid_hindrance_adds_c_times_the_mixture_frictional_pressure(
+        closure_case, closure_case_hindrance):
+    """K_ls = Syamlal + C_hind p_f(alpha_s), p_f of the total solids fraction.
+
+    From the first step on: the term takes the fractions the exchange is
+    assembled with, not the phases' pf of the last correct() (zero then).
+    """
+    solids, field = closure_case
+    _, field_hind = closure_case_hindrance
+    kw = dict(fr=FR, eta=ETA, p=P_EXP, alpha_max=ALPHA_MAX, alpha_min_friction=ALPHA_MIN_FRICTION,
+              alpha_delta_min=DELTA_MIN, residual_alpha=RESIDUAL)
+    pf_mixture = sum(ref.frictional_pressure_share(solids, s, **kw) for s in (0, 1))
+    packed = pf_mixture > 0
+    assert packed.sum() >= 3 and (~packed).sum() >= 3
+    base = ref.syamlal_exchange(solids[0], solids[1], _g0(solids)(0, 1), FRICTION_CFR)
+    _close(field_hind("Kd.smallAndLarge"), base + C_HIND * pf_mixture, "K_ls with hindrance")
+    # it dominates where the box is packed, and is absent where it is not
+    assert np.max(C_HIND * pf_mixture[packed] / base[packed]) > 10
+    _close(field_hind("Kd.smallAndLarge")[~packed], field("Kd.smallAndLarge")[~packed],
+           "K_ls below alphaMinFriction")
 
 
 # ------------------------------------------------------------------- packing

@@ -84,7 +84,13 @@ Foam::dragModels::solidSolidSyamlal::solidSolidSyamlal
 )
 :
     dragModel(pair, registerObject),
-    Cfr_("Cfr", dimless, dict)
+    Cfr_("Cfr", dimless, dict),
+    Chind_
+    (
+        "Chind",
+        dimTime/dimArea,
+        dict.lookupOrDefault<scalar>("Chind", 0)
+    )
 {}
 
 
@@ -122,14 +128,26 @@ Foam::dragModels::solidSolidSyamlal::K() const
     const volScalarField& dl = tdl();
     const volScalarField& ds = tds();
 
-    return volScalarField::New
+    tmp<volScalarField> tK
     (
-        IOobject::groupName("K", pair_.name()),
-        3*(1 + ktl.ePair(kts))*(0.5*pi + Cfr_*sqr(pi)/8)
-       *max(s, scalar(0))*rhos*max(l, scalar(0))*rhol
-       *sqr(dl + ds)*ktl.g0(kts)*mag(l.U() - s.U())
-       /(2*pi*(rhol*pow3(dl) + rhos*pow3(ds)))
+        volScalarField::New
+        (
+            IOobject::groupName("K", pair_.name()),
+            3*(1 + ktl.ePair(kts))*(0.5*pi + Cfr_*sqr(pi)/8)
+           *max(s, scalar(0))*rhos*max(l, scalar(0))*rhol
+           *sqr(dl + ds)*ktl.g0(kts)*mag(l.U() - s.U())
+           /(2*pi*(rhol*pow3(dl) + rhos*pow3(ds)))
+        )
     );
+
+    if (Chind_.value() > 0)
+    {
+        // From the fractions the exchange is assembled with (the phases' pf
+        // shares are those of the last correct(), zero before the first)
+        tK.ref() += Chind_*ktl.frictionalPressure();
+    }
+
+    return tK;
 }
 
 

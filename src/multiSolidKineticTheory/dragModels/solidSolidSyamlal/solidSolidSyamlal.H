@@ -39,8 +39,22 @@ Description
     pair as segregated, "(small and large)", with a blending method that
     gives it full weight (none with the gas as continuous phase).
 
+    Optionally, the hindrance term of Gera, Syamlal and O'Brien (2004, Int.
+    J. Multiphase Flow 30:419) for packed regions, where the collisional
+    exchange alone lets the phases slide through each other:
+
+        K_ls += C_hind p_f
+
+    with p_f the mixture's frictional pressure (of the total solids
+    fraction, as the phases' shares of it) and C_hind [s/m2] a coefficient (MFiX's
+    SEGREGATION_SLOPE_COEFFICIENT). In the drum's packed bed without it the
+    1000 um phase of a 175 + 1000 um mixture turned at 0.73 of the drum's
+    speed, the 175 um phase at 0.95 (coarse mesh; README, "Relative motion
+    of the solids in the packed bed").
+
     Coefficients:
         Cfr     0;      // friction coefficient between the two solids [-]
+        Chind   0;      // hindrance coefficient [s/m2] (optional, default 0)
 
 SourceFiles
     solidSolidSyamlal.C
@@ -74,6 +88,9 @@ class solidSolidSyamlal
 
         //- Friction coefficient between the particles of the two phases
         const dimensionedScalar Cfr_;
+
+        //- Hindrance coefficient of the packed mixture (Gera et al. 2004)
+        const dimensionedScalar Chind_;
 
 
 public:

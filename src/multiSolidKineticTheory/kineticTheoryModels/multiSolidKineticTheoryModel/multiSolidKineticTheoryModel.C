@@ -605,6 +605,18 @@ Foam::RASModels::multiSolidKineticTheoryModel::R() const
 
 
 Foam::tmp<Foam::volScalarField>
+Foam::RASModels::multiSolidKineticTheoryModel::frictionalPressure() const
+{
+    return frictionalStressModel_->frictionalPressure
+    (
+        alphas(),
+        alphaMinFriction_,
+        alphaMax_
+    );
+}
+
+
+Foam::tmp<Foam::volScalarField>
 Foam::RASModels::multiSolidKineticTheoryModel::pPrime() const
 {
     addProfiling(pPrime, "multiSolidKineticTheory::pPrime");

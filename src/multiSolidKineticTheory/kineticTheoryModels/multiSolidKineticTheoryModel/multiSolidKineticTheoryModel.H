@@ -300,6 +300,10 @@ public:
                 return Theta_;
             }
 
+            //- The mixture's frictional pressure, from the current solids
+            //  fractions (its share by fraction is each phase's pf)
+            tmp<volScalarField> frictionalPressure() const;
+
             //- Restitution of like particles
             const dimensionedScalar& e() const
             {

@@ -1,0 +1,150 @@
+#!/usr/bin/env python3
+"""Study: do the two solids of the packed bed turn with the drum, and together?
+
+In a rolling drum the passive bed turns with the wall as a solid body, every
+species alike. Each variant is the size scene (175 and 1000 um at 1760
+kg/m3) with a few settings changed, run on the coarse mesh from the mixed
+bed at rest; at every written time from ``--from`` on it measures each
+phase's passive rotation (its speed along the drum's rotation over omega r,
+``postprocess.bed.passive_rotation``: 1 for a bed turning with the drum),
+the gap between the two, the dynamic angle of repose and the active layer.
+The evidence behind the scenes' ``solid_hindrance_coefficient``.
+
+Usage::
+
+    python scripts/slip_study.py [--cells 1400] [--sim-time 10] [--only NAME ...]
+        [--workdir run/slip_study] [-o docs/results/slip_study.csv]
+    python scripts/slip_study.py --markdown -o docs/results/slip_study.csv
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from cases.run import run_case
+from cases.scene import load_scene
+from cases.variants import case_folder, prepare_case
+from postprocess.bed import BedSampler, passive_rotation
+from postprocess.io import DrumCase
+from postprocess.report import measure
+from postprocess.tables import format_row, read_table, write_table
+
+SCENE = "size"
+_OFF = {"solid_hindrance_coefficient": 0.0}
+_PHASES_1000 = [{"name": "small", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5},
+                {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]
+_PHASES_500 = [{"name": "small", "diameter": 500e-6, "density": 1760.0, "fraction": 0.5},
+               {"name": "large", "diameter": 1000e-6, "density": 1760.0, "fraction": 0.5}]
+
+#: name -> overrides of the size scene (the table's, hindrance included)
+VARIANTS: dict[str, dict] = {
+    "no hindrance": _OFF,
+    # the suspects, without the hindrance term
+    "no hindrance, one solid in two phases (1000 um)": {**_OFF, "phases": _PHASES_1000},
+    "no hindrance, 500 and 1000 um": {**_OFF, "phases": _PHASES_500},
+    "no hindrance, friction on pf alone": {**_OFF, "friction_pressure": "frictional"},
+    "no hindrance, Schaeffer 36 deg (no mu(I))": {
+        **_OFF, "frictional_stress_model": "JohnsonJacksonSchaeffer", "friction_angle": 36.0},
+    "no hindrance, Syamlal Cfr 0.3": {**_OFF, "solid_friction_coefficient": 0.3},
+    # Gera et al. (2004): K_ls += C_hind p_f; 3e3 s/m2 is their 0.3 in cgs
+    "C_hind 3e3": {"solid_hindrance_coefficient": 3e3},
+    "C_hind 1e4": {"solid_hindrance_coefficient": 1e4},
+    "C_hind 1e5 (table)": {},
+}
+
+
+def variant_scene(name: str, cells: int, sim_time: float):
+    """The scene of variant ``name``."""
+    return load_scene(SCENE, cells=cells, end_time=sim_time, write_interval=2.0,
+                      stop_when_steady=False, **VARIANTS[name])
+
+
+def measure_variant(name: str, case: Path, start: float) -> dict:
+    """The passive rotation of each phase, the angle and the active layer, averaged."""
+    c = DrumCase(case)
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    times = [t for t in c.times() if t >= start - 1e-9]
+    sampler = BedSampler(c.mesh.centres, c.scene["drum_diameter"] / 2)
+    omega = 2 * math.pi * c.scene["rpm"] / 60
+    ratios, angles, layers = [], [], []
+    for t in times:
+        alphas = {p: c.field(f"alpha.{p}", t) for p in c.solid_phases}
+        ratios.append(passive_rotation(
+            c.mesh.centres, c.mesh.volumes, sum(alphas.values()),
+            {p: c.field(f"U.{p}", t) for p in c.solid_phases}, omega,
+            c.scene["drum_diameter"] / 2))
+        bed, _ = measure(c, sampler, t)
+        angles.append(bed.angle_deg)
+        layers.append(bed.active_layer_mm)
+    row: dict = {"variant": name, "overrides": json.dumps(VARIANTS[name]),
+                 "cells": c.mesh.n_cells, "status": status["status"],
+                 "sim_time_s": status["sim_time"], "window_s": f"{times[0]:g}-{times[-1]:g}"
+                 if times else ""}
+    for p in c.solid_phases:
+        row[f"rotation_{p}"] = float(np.mean([r[p] for r in ratios])) if ratios else math.nan
+    phases = c.solid_phases
+    row["gap"] = row[f"rotation_{phases[0]}"] - row[f"rotation_{phases[-1]}"]
+    row["angle_deg"] = float(np.nanmean(angles)) if angles else math.nan
+    row["active_layer_mm"] = float(np.nanmean(layers)) if angles else math.nan
+    row["wall_s_per_rev"] = (status["wall_seconds_total"] / status["sim_seconds_total"]
+                             * c.period if status.get("sim_seconds_total") else math.nan)
+    return row
+
+
+def markdown(table: Path) -> str:
+    """The README's table of a slip-study CSV."""
+    lines = ["| variant | small: passive rotation | large: passive rotation | gap |"
+             " angle [deg] | active layer [mm] |", "|---|---|---|---|---|---|"]
+    for r in read_table(table):
+        lines.append(f"| {r['variant']} | {float(r['rotation_small']):.3f}"
+                     f" | {float(r['rotation_large']):.3f} | {float(r['gap']):+.3f}"
+                     f" | {float(r['angle_deg']):.1f} | {float(r['active_layer_mm']):.1f} |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cells", type=int, default=1400)
+    parser.add_argument("--sim-time", type=float, default=10.0)
+    parser.add_argument("--from", dest="start", type=float, default=6.0,
+                        help="measure the written times from here on [s]")
+    parser.add_argument("--only", nargs="*", help="variant names (default: all)")
+    parser.add_argument("--workdir", type=Path, default=Path("run/slip_study"),
+                        help="the cases (kept: a stopped call resumes them)")
+    parser.add_argument("-o", "--output", type=Path, default=Path("docs/results/slip_study.csv"))
+    parser.add_argument("--markdown", action="store_true",
+                        help="run nothing: print the table of --output as the README's markdown")
+    args = parser.parse_args(argv)
+    if args.markdown:
+        print(markdown(args.output))
+        return 0
+    unknown = [n for n in args.only or [] if n not in VARIANTS]
+    if unknown:
+        parser.error(f"unknown variant {unknown[0]!r}; known: {', '.join(VARIANTS)}")
+    names = [n for n in VARIANTS if not args.only or n in args.only]
+    args.workdir.mkdir(parents=True, exist_ok=True)
+    rows, mesh, failed = [], None, 0
+    for name in names:
+        case = prepare_case(variant_scene(name, args.cells, args.sim_time),
+                            case_folder(args.workdir, name), mesh)
+        mesh = mesh or case
+        rc = run_case(case, end_time=args.sim_time, progress_every=600, out=io.StringIO())
+        if rc:
+            failed += 1
+            print(f"{name}: the run failed (see {case})", file=sys.stderr, flush=True)
+            continue
+        rows.append(measure_variant(name, case, args.start))
+        print(format_row(rows[-1], 4), flush=True)
+        write_table(args.output, rows)    # after every variant: a stopped call loses nothing
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
