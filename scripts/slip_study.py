@@ -15,6 +15,7 @@ Usage::
     python scripts/slip_study.py [--cells 1400] [--sim-time 10] [--only NAME ...]
         [--workdir run/slip_study] [-o docs/results/slip_study.csv]
     python scripts/slip_study.py --markdown -o docs/results/slip_study.csv
+    python scripts/slip_study.py --case CASE ...   # any case's latest time with velocities
 """
 
 from __future__ import annotations
@@ -98,6 +99,20 @@ def measure_variant(name: str, case: Path, start: float) -> dict:
     return row
 
 
+def case_rotation(case: Path) -> tuple[float, dict[str, float]]:
+    """Each phase's passive rotation at a case's latest time that has its velocities."""
+    c = DrumCase(case)
+    need = tuple(f"{q}.{p}" for p in c.solid_phases for q in ("alpha", "U"))
+    times = c.times(complete_for=need)
+    if not times:
+        raise SystemExit(f"{case}: no written time with {', '.join(need)}")
+    t = times[-1]
+    alphas = {p: c.field(f"alpha.{p}", t) for p in c.solid_phases}
+    return t, passive_rotation(c.mesh.centres, c.mesh.volumes, sum(alphas.values()),
+                               {p: c.field(f"U.{p}", t) for p in c.solid_phases},
+                               2 * math.pi * c.scene["rpm"] / 60, c.scene["drum_diameter"] / 2)
+
+
 def markdown(table: Path) -> str:
     """The README's table of a slip-study CSV."""
     lines = ["| variant | small: passive rotation | large: passive rotation | gap |"
@@ -121,7 +136,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("-o", "--output", type=Path, default=Path("docs/results/slip_study.csv"))
     parser.add_argument("--markdown", action="store_true",
                         help="run nothing: print the table of --output as the README's markdown")
+    parser.add_argument("--case", type=Path, nargs="+",
+                        help="run nothing: print these cases' passive rotation, per phase")
     args = parser.parse_args(argv)
+    if args.case:
+        for case in args.case:
+            t, rotation = case_rotation(case)
+            print(f"{case}: t = {t:g} s: " + ", ".join(f"{p} {v:.3f}" for p, v in rotation.items()))
+        return 0
     if args.markdown:
         print(markdown(args.output))
         return 0

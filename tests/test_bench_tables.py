@@ -1,4 +1,4 @@
-"""The benchmark scripts' README tables, from their CSVs (no OpenFOAM run)."""
+"""The benchmark and study scripts' README tables, from their CSVs (no OpenFOAM run)."""
 
 from __future__ import annotations
 
@@ -22,3 +22,26 @@ def test_timestep_markdown_names_each_setting_and_marks_the_default(tmp_path, ca
     assert lines[2] == ("| fixed dt 1e-3 (study) | 3000 | 1.0e-03 s | 5395 | 1.0 | -4.1e-16"
                         " | 0.550 |")
     assert lines[3].startswith("| maxCo 1, maxDeltaT 5e-3 (default) | 616 | 4.9e-03 s | 900 | 6.0 |")
+
+
+def test_slip_markdown_gives_each_phase_s_rotation_and_the_gap(tmp_path, capsys):
+    from slip_study import VARIANTS, main
+
+    assert "C_hind 1e5 (table)" in VARIANTS and VARIANTS["C_hind 1e5 (table)"] == {}
+    table = tmp_path / "slip.csv"
+    write_table(table, [{"variant": "no hindrance", "rotation_small": 0.9462,
+                         "rotation_large": 0.7288, "gap": 0.2174, "angle_deg": 21.19,
+                         "active_layer_mm": 12.98}])
+    assert main(["--markdown", "-o", str(table)]) == 0
+    assert capsys.readouterr().out.splitlines()[2] == (
+        "| no hindrance | 0.946 | 0.729 | +0.217 | 21.2 | 13.0 |")
+
+
+def test_the_slip_study_s_table_variant_is_the_scene_table_s_size_scene():
+    from cases.scene import load_scene
+    from slip_study import variant_scene
+
+    scene = variant_scene("C_hind 1e5 (table)", 1400, 10.0)
+    assert scene.solid_hindrance_coefficient == load_scene("size").solid_hindrance_coefficient
+    assert variant_scene("no hindrance", 1400, 10.0).solid_hindrance_coefficient == 0.0
+

@@ -51,6 +51,11 @@ def test_generated_dictionaries_carry_the_table_values(name, tmp_path):
         assert "libmultiSolidKineticTheory.so" in str(control["libs"])
         pairs = [str(k) for k, _ in phases["drag"]] if isinstance(phases["drag"], list) else []
         assert len(pairs) == len(scene.phases) + len(scene.phases) * (len(scene.phases) - 1) // 2
+        for key, model in phases["drag"]:
+            if list(key)[1] == "and":     # a solid-solid pair
+                assert model["type"] == "solidSolidSyamlal"
+                assert model["Cfr"] == pytest.approx(scene.solid_friction_coefficient)
+                assert model["Chind"] == pytest.approx(scene.solid_hindrance_coefficient)
     # the initial bed: the fractions of the table, at alpha_initial in total
     regions = FoamFile(case / "system" / "setFieldsDict")["regions"]
     text = str(regions)
