@@ -33,7 +33,7 @@ from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
 from postprocess.bed import BedSampler, passive_rotation
-from postprocess.io import DrumCase
+from postprocess.io import CaseError, DrumCase
 from postprocess.report import measure
 from postprocess.tables import format_row, read_table, write_table
 
@@ -105,7 +105,7 @@ def case_rotation(case: Path) -> tuple[float, dict[str, float]]:
     need = tuple(f"{q}.{p}" for p in c.solid_phases for q in ("alpha", "U"))
     times = c.times(complete_for=need)
     if not times:
-        raise SystemExit(f"{case}: no written time with {', '.join(need)}")
+        raise CaseError(f"{case}: no written time with {', '.join(need)}")
     t = times[-1]
     alphas = {p: c.field(f"alpha.{p}", t) for p in c.solid_phases}
     return t, passive_rotation(c.mesh.centres, c.mesh.volumes, sum(alphas.values()),
@@ -141,7 +141,11 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.case:
         for case in args.case:
-            t, rotation = case_rotation(case)
+            try:
+                t, rotation = case_rotation(case)
+            except CaseError as err:
+                print(err, file=sys.stderr)
+                return 1
             print(f"{case}: t = {t:g} s: " + ", ".join(f"{p} {v:.3f}" for p, v in rotation.items()))
         return 0
     if args.markdown:

@@ -45,3 +45,21 @@ def test_the_slip_study_s_table_variant_is_the_scene_table_s_size_scene():
     assert scene.solid_hindrance_coefficient == load_scene("size").solid_hindrance_coefficient
     assert variant_scene("no hindrance", 1400, 10.0).solid_hindrance_coefficient == 0.0
 
+
+
+def test_scene_progress_rows(tmp_path):
+    import json
+
+    from scene_progress import progress_row
+
+    assert progress_row("size", tmp_path / "size") == (
+        "| size | - | - | - | not started | - | - |")
+    pp = tmp_path / "size" / "postProcessing"
+    pp.mkdir(parents=True)
+    (pp / "run_status.json").write_text(json.dumps(
+        {"status": "interrupted", "sim_time": 45.0, "wall_seconds_total": 3000.0,
+         "sim_seconds_total": 45.0}))
+    (pp / "indices.csv").write_text("time,revolutions,lacey\n45,1.5,0.9876\n")
+    row = progress_row("size", tmp_path / "size")
+    # 3000 wall s over 45 simulated s at 30 s a revolution; no velocities written
+    assert row == "| size | 45.0 s | 1.50 | 2000 | interrupted | 0.988 at 1.50 rev | - |"

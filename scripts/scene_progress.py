@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""How far each of the study's scenes has run: the README's progress table.
+
+For every bidisperse scene of the scene table, reads its case under
+``--cases-dir`` (``postProcessing/run_status.json`` and, once the steady
+driver has computed them, ``postProcessing/indices.csv``) and prints one
+Markdown row: simulated time, revolutions, wall seconds per revolution
+(over all its finished stretches), state, the latest Lacey index, and each phase's
+passive rotation at the latest time with velocities
+(``scripts/slip_study.py``). A scene without a case is "not started".
+
+Usage::
+
+    python scripts/scene_progress.py [--cases-dir cases]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from pathlib import Path
+
+from cases.scene import load_scene, load_table
+from cases.run import written_times
+from postprocess.io import CaseError
+from slip_study import case_rotation
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def progress_row(scene: str, case: Path) -> str:
+    """One Markdown row of the progress table."""
+    status_path = case / "postProcessing" / "run_status.json"
+    if not status_path.exists():
+        return f"| {scene} | - | - | - | not started | - | - |"
+    status = json.loads(status_path.read_text())
+    period = load_scene(scene).period
+    # a live run's status is that of its last stretch: its written times are newer
+    sim = max([status["sim_time"], *written_times(case)])
+    wall = (f"{status['wall_seconds_total'] / status['sim_seconds_total'] * period:.0f}"
+            if status.get("sim_seconds_total") else "-")
+    state = status.get("stopped_because") or status["status"]
+    lacey = "-"
+    indices = case / "postProcessing" / "indices.csv"
+    if indices.exists():
+        rows = list(csv.DictReader(open(indices)))
+        if rows:
+            lacey = f"{float(rows[-1]['lacey']):.3f} at {float(rows[-1]['revolutions']):.2f} rev"
+    try:
+        t, rotation = case_rotation(case)
+        turning = ", ".join(f"{p} {v:.3f}" for p, v in rotation.items()) + f" (t = {t:g} s)"
+    except CaseError:     # no velocities written yet, or not a drum case
+        turning = "-"
+    return (f"| {scene} | {sim:.1f} s | {sim / period:.2f} | {wall} | {state} | {lacey}"
+            f" | {turning} |")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases-dir", type=Path, default=ROOT / "cases")
+    args = parser.parse_args(argv)
+    print("| scene | simulated | revolutions | wall s/rev | state | latest Lacey"
+          " | passive rotation |\n|---|---|---|---|---|---|---|")
+    for scene in load_table():
+        if len(load_scene(scene).phases) == 2:
+            print(progress_row(scene, args.cases_dir / scene))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
