@@ -36,3 +36,11 @@ def format_row(row: dict[str, Any], digits: int = 3) -> str:
     """One row as a console line: values joined by `` | ``, floats to ``digits``."""
     return " | ".join(f"{v:.{digits}g}" if isinstance(v, float) else str(v)
                       for v in row.values())
+
+
+def markdown_table(columns: list[str], rows: list[list[str]]) -> str:
+    """A Markdown table of ``rows`` (cells already formatted) under ``columns``."""
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(row) + " |" for row in rows]
+    return "\n".join(lines)
+

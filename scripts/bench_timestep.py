@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from postprocess.tables import format_row, read_table, write_table
+from postprocess.tables import format_row, markdown_table, read_table, write_table
 from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
@@ -131,13 +131,13 @@ def _setting(name: str) -> str:
 
 def markdown(table: Path) -> str:
     """The README's table of a benchmark CSV."""
-    lines = ["| setting | steps | mean dt | wall s / revolution | speed-up | solids mass drift"
-             " | max solids |", "|---|---|---|---|---|---|---|"]
-    for r in read_table(table):
-        lines.append(f"| {_setting(r['variant'])} | {r['steps']} | {float(r['mean_dt_s']):.1e} s"
-                     f" | {float(r['wall_s_per_rev']):.0f} | {float(r['speed_up_vs_fixed']):.1f}"
-                     f" | {float(r['mass_drift']):.1e} | {float(r['max_solids']):.3f} |")
-    return "\n".join(lines)
+    return markdown_table(
+        ["setting", "steps", "mean dt", "wall s / revolution", "speed-up", "solids mass drift",
+         "max solids"],
+        [[_setting(r["variant"]), r["steps"], f"{float(r['mean_dt_s']):.1e} s",
+          f"{float(r['wall_s_per_rev']):.0f}", f"{float(r['speed_up_vs_fixed']):.1f}",
+          f"{float(r['mass_drift']):.1e}", f"{float(r['max_solids']):.3f}"]
+         for r in read_table(table)])
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -35,7 +35,7 @@ from cases.variants import case_folder, prepare_case
 from postprocess.bed import BedSampler, passive_rotation
 from postprocess.io import CaseError, DrumCase
 from postprocess.report import measure
-from postprocess.tables import format_row, read_table, write_table
+from postprocess.tables import format_row, markdown_table, read_table, write_table
 
 SCENE = "size"
 _OFF = {"solid_hindrance_coefficient": 0.0}
@@ -115,13 +115,12 @@ def case_rotation(case: Path) -> tuple[float, dict[str, float]]:
 
 def markdown(table: Path) -> str:
     """The README's table of a slip-study CSV."""
-    lines = ["| variant | small: passive rotation | large: passive rotation | gap |"
-             " angle [deg] | active layer [mm] |", "|---|---|---|---|---|---|"]
-    for r in read_table(table):
-        lines.append(f"| {r['variant']} | {float(r['rotation_small']):.3f}"
-                     f" | {float(r['rotation_large']):.3f} | {float(r['gap']):+.3f}"
-                     f" | {float(r['angle_deg']):.1f} | {float(r['active_layer_mm']):.1f} |")
-    return "\n".join(lines)
+    return markdown_table(
+        ["variant", "small: passive rotation", "large: passive rotation", "gap", "angle [deg]",
+         "active layer [mm]"],
+        [[r["variant"], f"{float(r['rotation_small']):.3f}", f"{float(r['rotation_large']):.3f}",
+          f"{float(r['gap']):+.3f}", f"{float(r['angle_deg']):.1f}",
+          f"{float(r['active_layer_mm']):.1f}"] for r in read_table(table)])
 
 
 def main(argv: list[str] | None = None) -> int:
