@@ -24,6 +24,10 @@ freeboard_solids
     area-mean solids fraction where it is below 0.01: the dust that makes the
     freeboard's air-solids mixture heavier than air (by a factor
     1 + freeboard_solids * rho_s / rho_air)
+passive_rotation_<phase>
+    the phase's speed in the passive bed over the drum's (1: turning with
+    the drum; :func:`postprocess.bed.passive_rotation`), NaN at a time
+    without velocities
 """
 
 from __future__ import annotations
@@ -35,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from postprocess.bed import SURFACE_THRESHOLD, BedError, BedSampler, solids_mass
+from postprocess.bed import SURFACE_THRESHOLD, BedError, BedSampler, passive_rotation, solids_mass
 from postprocess.io import CaseError, DrumCase
 from postprocess.maps import select_times, time_series_plot, volume_fraction_map
 
@@ -60,6 +64,7 @@ class BedRow:
     dilute_solids_speed: float
     freeboard_solids: float
     masses: dict[str, float]
+    rotation: dict[str, float]
 
 
 def measure(case: DrumCase, sampler: BedSampler, time: float) -> tuple[BedRow, object]:
@@ -68,13 +73,20 @@ def measure(case: DrumCase, sampler: BedSampler, time: float) -> tuple[BedRow, o
     alphas = {p: case.field(f"alpha.{p}", time) for p in case.solid_phases}
     solids = sum(alphas.values())
     try:
-        u_solid = sum(alphas[p][:, None] * case.field(f"U.{p}", time) for p in alphas)
+        u_phases = {p: case.field(f"U.{p}", time) for p in alphas}
         u_air = case.field("U.air", time)
     except CaseError:
         # a thinned time keeps only the solids fractions (cases.storage):
         # the measures of velocity are NaN there
-        u_solid = u_air = np.full((mesh.n_cells, 3), math.nan)
+        u_phases = {p: np.full((mesh.n_cells, 3), math.nan) for p in alphas}
+        u_air = np.full((mesh.n_cells, 3), math.nan)
+    u_solid = sum(alphas[p][:, None] * u_phases[p] for p in alphas)
     u_solid = u_solid / np.maximum(solids, 1e-12)[:, None]
+    try:
+        rotation = passive_rotation(mesh.centres, mesh.volumes, solids, u_phases,
+                                    2 * math.pi / case.period, case.scene["drum_diameter"] / 2)
+    except BedError:
+        rotation = dict.fromkeys(alphas, math.nan)
     air_speed = np.linalg.norm(u_air, axis=1)
     moving = bool(np.isfinite(air_speed).all())
     bed = solids >= SURFACE_THRESHOLD
@@ -101,6 +113,7 @@ def measure(case: DrumCase, sampler: BedSampler, time: float) -> tuple[BedRow, o
         freeboard_solids=float(np.sum(solids[free] * mesh.areas[free]) / np.sum(mesh.areas[free]))
         if free.any() else math.nan,
         masses={p: solids_mass(a, case.densities[p], mesh.volumes) for p, a in alphas.items()},
+        rotation=rotation,
     )
     return row, (alphas, surface)
 
@@ -116,7 +129,7 @@ def write_csv(path: Path, rows: list[BedRow]) -> Path:
                       *[f"mass_{p}" for p in phases], *[f"mass_drift_{p}" for p in phases],
                       "max_solids", "air_max", "air_freeboard_max", "air_bed_mean",
                       "solids_bed_mean", "dilute_solids_share", "dilute_solids_speed",
-                      "freeboard_solids"])
+                      "freeboard_solids", *[f"passive_rotation_{p}" for p in phases]])
         for r in rows:
             out.writerow([f"{r.time:.6g}", f"{r.revolutions:.5f}", f"{r.angle_deg:.3f}",
                           f"{r.surface_rms_mm:.3f}", f"{r.active_layer_mm:.2f}",
@@ -125,7 +138,8 @@ def write_csv(path: Path, rows: list[BedRow]) -> Path:
                           f"{r.max_solids:.5f}", f"{r.air_max:.4g}", f"{r.air_freeboard_max:.4g}",
                           f"{r.air_bed_mean:.4g}", f"{r.solids_bed_mean:.4g}",
                           f"{r.dilute_solids_share:.3e}", f"{r.dilute_solids_speed:.4g}",
-                          f"{r.freeboard_solids:.3e}"])
+                          f"{r.freeboard_solids:.3e}",
+                          *[f"{r.rotation[p]:.4f}" for p in phases]])
     return path
 
 

@@ -10,6 +10,8 @@ with the figures the README quotes:
 - solids mass drift: largest |relative change| over the run;
 - spurious air velocity: mean over the window of the largest |U.air| and of
   the largest |U.air| in the freeboard, against the drum wall speed;
+- each phase's passive rotation (its passive-bed speed over the drum's),
+  mean over the same window;
 - cost: wall seconds per simulated revolution (postProcessing/run_status.json);
 - for two or more solids, when ``drum-post indices`` has run: the index time
   series (indices.csv, indices.png), the final Lacey and Poole indices, the
@@ -67,12 +69,19 @@ def summarize(case: Path, out: Path) -> dict:
         "angle_deg_std": float(np.nanstd(angle)),
         "angle_deg_min": float(np.nanmin(angle)),
         "angle_deg_max": float(np.nanmax(angle)),
-        "active_layer_mm_mean": float(np.nanmean(layer)),
+        "active_layer_mm_mean": float(np.nanmean(layer)) if np.isfinite(layer).any()
+        else math.nan,
         "solids_mass_drift_max": drift,
         "air_max_mps_mean": float(np.mean(_column(rows, "air_max")[window])),
         "air_freeboard_max_mps_mean": float(np.nanmean(_column(rows, "air_freeboard_max")[window])),
         "solids_bed_mean_mps": float(np.nanmean(_column(rows, "solids_bed_mean")[window])),
         "wall_speed_mps": wall_speed,
+        # each phase's passive-bed speed over the drum's (bed.csv of a report
+        # made since session 7; NaN where the window's times lack velocities)
+        "passive_rotation_mean": {
+            k[len("passive_rotation_"):]: float(np.nanmean(_column(rows, k)[window]))
+            if np.isfinite(_column(rows, k)[window]).any() else math.nan
+            for k in rows[0] if k.startswith("passive_rotation_")},
         "wall_seconds": wall,
         "wall_seconds_per_revolution": wall / sim * period if sim and sim > 0 else math.nan,
         "run_status": status.get("status", "unknown"),
@@ -80,7 +89,7 @@ def summarize(case: Path, out: Path) -> dict:
                                            "max_delta_t", "face_momentum", "friction_angle",
                                            "alpha_min_friction", "frictional_stress_model",
                                            "friction_angle_fast", "friction_i0",
-                                           "friction_pressure",
+                                           "friction_pressure", "solid_hindrance_coefficient",
                                            "radial_model", "restitution", "fill",
                                            "initial_state", "air_equation_of_state", "n_procs")},
         "phases": scene["phases"],

@@ -205,6 +205,17 @@ def test_report_writes_csv_maps_and_plot(short_run):
     pp = short_run / "postProcessing"
     rows = (pp / "bed.csv").read_text().splitlines()
     assert len(rows) == 1 + len(DrumCase(short_run).times())
+    # the bed at rest does not turn; once the wall has set it moving, it does
+    import csv
+    table = list(csv.DictReader(rows))
+    rotation = [float(r["passive_rotation_particles"]) for r in table]
+    assert rotation[0] == 0.0 and 0.0 < rotation[-1] < 1.2, rotation
+    # ... and the run's summary carries its mean (scripts/summarize_run.py)
+    from summarize_run import summarize
+
+    summary = summarize(short_run, short_run / "summary")
+    assert summary["passive_rotation_mean"]["particles"] == pytest.approx(
+        sum(rotation) / len(rotation))
     assert (pp / "bed.png").stat().st_size > 0
     assert list((pp / "maps").glob("alpha_*.png"))
     assert drum_post(["map", str(short_run), "--field", "mag(U.air)"]) == 0
