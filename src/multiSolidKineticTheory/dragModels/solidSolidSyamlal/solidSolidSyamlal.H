@@ -46,8 +46,8 @@ Description
         K_ls += C_hind p_f
 
     with p_f the mixture's frictional pressure (of the total solids
-    fraction, as the phases' shares of it) and C_hind [s/m2] a coefficient (MFiX's
-    SEGREGATION_SLOPE_COEFFICIENT). In the drum's packed bed without it the
+    fraction, whose shares are the phases' pf) and C_hind [s/m2] a
+    coefficient (MFiX's SEGREGATION_SLOPE_COEFFICIENT). In the drum's packed bed without it the
     1000 um phase of a 175 + 1000 um mixture turned at 0.73 of the drum's
     speed, the 175 um phase at 0.95 (coarse mesh; README, "Relative motion
     of the solids in the packed bed").
