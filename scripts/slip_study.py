@@ -32,7 +32,7 @@ import numpy as np
 from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
-from postprocess.bed import BedSampler, passive_rotation
+from postprocess.bed import BedSampler
 from postprocess.io import CaseError, DrumCase
 from postprocess.report import measure
 from postprocess.tables import format_row, markdown_table, read_table, write_table
@@ -73,17 +73,11 @@ def measure_variant(name: str, case: Path, start: float) -> dict:
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     times = [t for t in c.times() if t >= start - 1e-9]
     sampler = BedSampler(c.mesh.centres, c.scene["drum_diameter"] / 2)
-    omega = 2 * math.pi * c.scene["rpm"] / 60
-    ratios, angles, layers = [], [], []
-    for t in times:
-        alphas = {p: c.field(f"alpha.{p}", t) for p in c.solid_phases}
-        ratios.append(passive_rotation(
-            c.mesh.centres, c.mesh.volumes, sum(alphas.values()),
-            {p: c.field(f"U.{p}", t) for p in c.solid_phases}, omega,
-            c.scene["drum_diameter"] / 2))
-        bed, _ = measure(c, sampler, t)
-        angles.append(bed.angle_deg)
-        layers.append(bed.active_layer_mm)
+    # report.measure reads each time's fields once, the passive rotation included
+    beds = [measure(c, sampler, t)[0] for t in times]
+    ratios = [b.rotation for b in beds]
+    angles = [b.angle_deg for b in beds]
+    layers = [b.active_layer_mm for b in beds]
     row: dict = {"variant": name, "overrides": json.dumps(VARIANTS[name]),
                  "cells": c.mesh.n_cells, "status": status["status"],
                  "sim_time_s": status["sim_time"], "window_s": f"{times[0]:g}-{times[-1]:g}"
@@ -107,10 +101,8 @@ def case_rotation(case: Path) -> tuple[float, dict[str, float]]:
     if not times:
         raise CaseError(f"{case}: no written time with {', '.join(need)}")
     t = times[-1]
-    alphas = {p: c.field(f"alpha.{p}", t) for p in c.solid_phases}
-    return t, passive_rotation(c.mesh.centres, c.mesh.volumes, sum(alphas.values()),
-                               {p: c.field(f"U.{p}", t) for p in c.solid_phases},
-                               2 * math.pi * c.scene["rpm"] / 60, c.scene["drum_diameter"] / 2)
+    bed, _ = measure(c, BedSampler(c.mesh.centres, c.scene["drum_diameter"] / 2), t)
+    return t, bed.rotation
 
 
 def markdown(table: Path) -> str:
