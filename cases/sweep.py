@@ -48,6 +48,7 @@ from typing import Any
 
 from cases.generate import generate, has_results
 from cases.scene import Scene, SceneError, from_mapping, load_scene
+from postprocess.mixing import final_indices
 from postprocess.tables import write_table
 
 SPEC_KEYS = {"base", "mode", "output", "max_parallel", "axes", "set", "table"}
@@ -244,24 +245,11 @@ def write_results(sweep: Sweep, errors: dict[str, str] | None = None) -> Path:
             last = list(csv.DictReader(open(bed)))[-1:]
             if last:
                 row.update(angle_deg=last[0]["angle_deg"], max_solids=last[0]["max_solids"])
-        row.update(_final_indices(path))
+        final = final_indices(path)
+        row.update({k: final[k] for k in ("lacey", "poole", "radial_segregation",
+                                          "steady_state_time_s", "tau_s")})
         rows.append(row)
     return write_table(sweep.output / "results.csv", rows)
-
-
-def _final_indices(case: Path) -> dict[str, Any]:
-    """A two-solid case's final indices, steady-state time and tau (drum-post indices)."""
-    pp = case / "postProcessing"
-    values: dict[str, Any] = {}
-    if (pp / "indices.csv").exists():
-        last = list(csv.DictReader(open(pp / "indices.csv")))[-1:]
-        if last:
-            values.update({k: last[0].get(k) for k in ("lacey", "poole", "radial_segregation")})
-    if (pp / "indices_summary.json").exists():
-        summary = json.loads((pp / "indices_summary.json").read_text())
-        values["steady_state_time_s"] = summary["steady_state_time_s"]["lacey"]
-        values["tau_s"] = summary["tau"]["tau_s"] if summary["tau"]["fitted"] else None
-    return values
 
 
 def write_comparison(sweep: Sweep, out=None) -> Path | None:

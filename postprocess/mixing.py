@@ -134,6 +134,38 @@ def mixing_report(case_path: Path, sampling: Sampling = Sampling(),
     return summary
 
 
+#: the final indices :func:`final_indices` reads back
+FINAL_KEYS = ("revolutions", "lacey", "poole", "radial_segregation", "depth_small", "depth_large",
+              "steady_state_time_s", "tau_s")
+
+
+def final_indices(case_path: Path) -> dict[str, float]:
+    """The last row's indices, the steady-state time and tau that ``mixing_report`` wrote.
+
+    Reads ``postProcessing/indices.csv`` and ``indices_summary.json`` of the
+    case. Every key of :data:`FINAL_KEYS` is present; what has not been
+    written (no report yet, an unfitted tau) is NaN.
+
+    Parameters
+    ----------
+    case_path
+        The case folder.
+    """
+    pp = Path(case_path) / "postProcessing"
+    values = dict.fromkeys(FINAL_KEYS, math.nan)
+    if (pp / "indices.csv").exists():
+        with open(pp / "indices.csv", newline="") as fh:
+            rows = list(csv.DictReader(fh))
+        if rows:
+            values.update({k: float(rows[-1].get(k) or "nan") for k in FINAL_KEYS[:6]})
+    if (pp / "indices_summary.json").exists():
+        summary = json.loads((pp / "indices_summary.json").read_text())
+        values["steady_state_time_s"] = float(summary["steady_state_time_s"]["lacey"])
+        if summary["tau"]["fitted"]:
+            values["tau_s"] = float(summary["tau"]["tau_s"])
+    return values
+
+
 def summary_line(summary: dict) -> str:
     """One line: steady-state time of Lacey and the time-scale (or why not)."""
     ss = summary["steady_state_time_s"]["lacey"]

@@ -27,7 +27,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
 import sys
@@ -35,6 +34,7 @@ from pathlib import Path
 
 from postprocess.compare import montage
 from postprocess.io import CaseError, DrumCase
+from postprocess.mixing import final_indices
 from postprocess.tables import write_table
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -91,27 +91,12 @@ def fill_effect(rows: list[dict]) -> str:
 
 
 def _ours(case_dir: Path) -> dict:
-    row: dict = {"revolutions": math.nan, "lacey": math.nan, "poole": math.nan,
-                 "radial_segregation": math.nan, "depth_small": math.nan,
-                 "depth_large": math.nan, "steady_state_time_s": math.nan, "tau_s": math.nan,
-                 "run": "not run"}
-    indices = case_dir / "postProcessing" / "indices.csv"
-    if not indices.exists():
-        return row
-    rows = list(csv.DictReader(open(indices)))
-    last = rows[-1]
-    for key in ("revolutions", "lacey", "poole", "radial_segregation", "depth_small",
-                "depth_large"):
-        row[key] = float(last.get(key) or "nan")
-    summary_path = case_dir / "postProcessing" / "indices_summary.json"
-    if summary_path.exists():
-        summary = json.loads(summary_path.read_text())
-        row["steady_state_time_s"] = summary["steady_state_time_s"]["lacey"]
-        row["tau_s"] = summary["tau"]["tau_s"] if summary["tau"]["fitted"] else math.nan
+    """Our run of a scene: its final indices (NaN until reported) and why it stopped."""
     status_path = case_dir / "postProcessing" / "run_status.json"
     status = json.loads(status_path.read_text()) if status_path.exists() else {}
-    row["run"] = status.get("stopped_because") or status.get("status", "unknown")
-    return row
+    run = (status.get("stopped_because") or status.get("status", "unknown")
+           if (case_dir / "postProcessing" / "indices.csv").exists() else "not run")
+    return {**final_indices(case_dir), "run": run}
 
 
 def study_figures(cases_dir: Path, out: Path) -> list[dict]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import io
 
 import pytest
@@ -112,15 +113,20 @@ def test_the_segregation_sweep_expands_to_named_three_phase_cases():
 
 
 def test_results_carry_a_two_solid_case_s_final_indices(tmp_path):
-    from cases.sweep import _final_indices
+    from postprocess.mixing import FINAL_KEYS, final_indices
 
     pp = tmp_path / "postProcessing"
     pp.mkdir()
-    (pp / "indices.csv").write_text("time,lacey,poole,radial_segregation\n"
-                                    "0,1.0,1.0,0.0\n30,0.71,2.5,0.04\n")
+    (pp / "indices.csv").write_text("time,revolutions,lacey,poole,radial_segregation\n"
+                                    "0,0,1.0,1.0,0.0\n30,1,0.71,2.5,0.04\n")
     (pp / "indices_summary.json").write_text(json.dumps(
         {"steady_state_time_s": {"lacey": 12.0}, "tau": {"fitted": False, "tau_s": 3.0}}))
-    assert _final_indices(tmp_path) == {"lacey": "0.71", "poole": "2.5",
-                                        "radial_segregation": "0.04",
-                                        "steady_state_time_s": 12.0, "tau_s": None}
-    assert _final_indices(tmp_path / "nothing") == {}
+    final = final_indices(tmp_path)
+    assert {k: final[k] for k in ("revolutions", "lacey", "poole", "radial_segregation",
+                                  "steady_state_time_s")} == {
+        "revolutions": 1.0, "lacey": 0.71, "poole": 2.5, "radial_segregation": 0.04,
+        "steady_state_time_s": 12.0}
+    # an unfitted tau and columns the report did not write are NaN, not absent
+    assert all(math.isnan(final[k]) for k in ("tau_s", "depth_small", "depth_large"))
+    assert set(final_indices(tmp_path / "nothing")) == set(FINAL_KEYS)
+    assert all(math.isnan(v) for v in final_indices(tmp_path / "nothing").values())
