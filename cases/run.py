@@ -494,6 +494,10 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                     last_print = now
                     _progress(status, now - t0, dt, out, note, eta_end)
         except KeyboardInterrupt:
+            # A second signal (a pool's parent forwarding the one its workers
+            # got too) must not cut short the wait for the write below.
+            for sig in previous_handlers:
+                signal.signal(sig, signal.SIG_IGN)
             # SIGUSR1 = the case's stopAtWriteNowSignal: write, then stop.
             os.killpg(proc.pid, signal.SIGUSR1)
             try:

@@ -49,6 +49,8 @@ import functools
 import json
 import math
 import multiprocessing
+import os
+import signal
 import sys
 from pathlib import Path
 
@@ -121,9 +123,28 @@ def variant_scene(name: str, horizon: float, write_interval: float,
                       stop_when_steady=False, **{**DEFAULTS[defaults], **VARIANTS[name]})
 
 
-def _run(args: tuple[str, str, float]) -> tuple[str, int]:
-    """Run one prepared variant (in a pool worker); progress to its log.drum-case."""
+#: set in a pool worker by :func:`_worker_init`: the parent's "stop" flag
+_STOP = None
+
+
+def _worker_init(stop) -> None:
+    # a worker's own stop is the SIGTERM its parent forwards (run_case
+    # handles it); a terminal's Ctrl-C reaches the parent, which forwards it
+    global _STOP
+    _STOP = stop
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGHUP, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _run(args: tuple[str, str, float]) -> tuple[str, int | None]:
+    """Run one prepared variant (in a pool worker); progress to its log.drum-case.
+
+    Returns ``(name, None)`` without running once the parent was told to stop.
+    """
     name, case, horizon = args
+    if _STOP is not None and _STOP.is_set():
+        return name, None
     with open(Path(case) / "log.drum-case", "a") as out:
         return name, run_case(Path(case), end_time=horizon, progress_every=120, out=out)
 
@@ -213,7 +234,8 @@ def errors(case: Path, row: dict, ref_case: Path, ref: dict) -> dict:
     return {
         "lacey_error": abs(row["lacey"] - ref["lacey"]),
         "centroid_error_mm": math.dist(row["centroid_small_mm"], ref["centroid_small_mm"]),
-        "map_l1_rel": map_error(c, r, shared, shared),
+        # NaN with no shared time in the window (a horizon before its start)
+        "map_l1_rel": map_error(c, r, shared, shared) if shared else math.nan,
         "snapshot_map_l1_rel": map_error(c, r, row["horizon_s"], ref["horizon_s"]),
         "angle_error_deg": abs(row["angle_deg"] - ref["angle_deg"]),
         "active_layer_error_mm": abs(row["active_layer_mm"] - ref["active_layer_mm"]),
@@ -225,9 +247,15 @@ ERROR_KEYS = ("lacey_error", "centroid_error_mm", "map_l1_rel", "snapshot_map_l1
 
 
 def snapshot_noise(ref_case: Path, ref: dict, lag: float = 1.0) -> float:
-    """The reference's map L1 between its horizon and ``lag`` seconds before."""
+    """The reference's map L1 between its horizon and ``lag`` seconds before.
+
+    NaN when the measuring window holds no earlier time (a horizon shorter
+    than the window's start).
+    """
     from postprocess.io import DrumCase
 
+    if not [t for t in ref["window"] if t < ref["horizon_s"]]:
+        return math.nan
     r = DrumCase(ref_case)
     earlier = min(ref["window"], key=lambda t: abs(t - (ref["horizon_s"] - lag)))
     return map_error(r, r, ref["horizon_s"], earlier)
@@ -383,13 +411,37 @@ def main(argv: list[str] | None = None) -> int:
         prepare_case(scene, cases[name], meshed.get(scene.cells))
         meshed.setdefault(scene.cells, cases[name])
     failed = []
-    with multiprocessing.Pool(args.jobs, maxtasksperchild=1) as pool:
-        for name, rc in pool.imap_unordered(_run, [(n, str(cases[n]), args.horizon) for n in names]):
-            print(f"{name}: {'finished' if rc == 0 else 'FAILED'} (log: {cases[name]})",
-                  flush=True)
-            if rc:
-                failed.append(name)
-            report()
+    stop = multiprocessing.Event()
+
+    def _stop(signum, _frame) -> None:
+        # Stop cleanly: no new variant starts, and the running ones write
+        # their time and stop (their own handlers), so that a rerun resumes.
+        # The workers' results still arrive, so no pipe breaks under them.
+        stop.set()
+        for child in multiprocessing.active_children():
+            if child.pid is not None:
+                os.kill(child.pid, signal.SIGTERM)
+
+    handlers = {sig: signal.signal(sig, _stop)
+                for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)}
+    try:
+        with multiprocessing.Pool(args.jobs, initializer=_worker_init, initargs=(stop,),
+                                  maxtasksperchild=1) as pool:
+            for name, rc in pool.imap_unordered(
+                    _run, [(n, str(cases[n]), args.horizon) for n in names]):
+                if rc is None:
+                    continue
+                state = "finished" if rc == 0 else ("interrupted" if stop.is_set() else "FAILED")
+                print(f"{name}: {state} (log: {cases[name]})", flush=True)
+                if rc:
+                    failed.append(name)
+                report()
+    finally:
+        for sig, handler in handlers.items():
+            signal.signal(sig, handler)
+    if stop.is_set():
+        print("stopped by a signal: the running variants wrote their time;"
+              " run the script again to resume", flush=True)
     return 1 if failed else 0
 
 

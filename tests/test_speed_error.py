@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import csv
+import json
 import math
+import sys
 
 import pytest
 
@@ -69,3 +71,46 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     speed_error.main(argv)
     after = (tmp_path / "work" / "fixed_dt_2e_3" / "postProcessing" / "run_status.json").read_text()
     assert before == after
+
+
+STOPPED_STUDY = """
+import sys
+sys.path.insert(0, {scripts!r})
+import speed_error
+speed_error.VARIANTS = {{speed_error.REFERENCE: {{"cells": 1400, "max_co": 0.25}},
+                        "second": {{"cells": 1400}}}}
+sys.exit(speed_error.main(["--jobs", "1", "--workdir", {work!r}, "--horizon", "5",
+                           "--write-interval", "0.02", "-o", {out!r}]))
+"""
+
+
+@requires_openfoam
+@pytest.mark.openfoam
+def test_a_stopped_study_writes_the_running_variant_and_starts_no_other(tmp_path):
+    """SIGTERM to the study alone: its worker writes a time and stops, no pipe breaks."""
+    import signal
+    import subprocess
+    import time
+
+    from conftest import ROOT
+
+    work = tmp_path / "work"
+    script = STOPPED_STUDY.format(scripts=str(ROOT / "scripts"), work=str(work),
+                                  out=str(tmp_path / "table.csv"))
+    proc = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    log = work / "reference__maxCo_0_1" / "log.reactingMultiphaseEulerFoam"
+    deadline = time.monotonic() + 300
+    while not (log.exists() and log.read_text().count("\nTime = ") > 5):
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(1)
+    proc.send_signal(signal.SIGTERM)
+    stdout, stderr = proc.communicate(timeout=300)
+    assert proc.returncode == 1
+    assert "Traceback" not in stderr, stderr
+    assert "stopped by a signal" in stdout
+    status = json.loads((log.parent / "postProcessing" / "run_status.json").read_text())
+    assert status["status"] == "interrupted" and status["sim_time"] > 0
+    # the time it stopped at is written, for the rerun to resume from
+    assert any(p.name != "0" and p.name.replace(".", "").isdigit() for p in log.parent.iterdir())
+    assert not (work / "second" / "postProcessing" / "run_status.json").exists()
