@@ -4,8 +4,10 @@ The run goes one revolution (``check_revolutions``) at a time through
 :func:`cases.run.run_case`, so it resumes from the last written time like
 any run. After each stretch the mixing indices of every written time are
 computed (``drum-post indices``: :func:`postprocess.mixing.mixing_report`),
-and the run stops once the Lacey index has stayed within ``tol`` for a
-revolution (:func:`postprocess.timeseries.steady_state_time`) and the run
+and the run stops once the Lacey index's mean over the last revolution has
+stayed within ``tol`` for a revolution
+(:func:`postprocess.timeseries.steady_state_time`; the snapshots of an
+avalanching bed swing by about 0.02 from write to write) and the run
 has made the scene's ``min_revolutions`` (a well-mixed start is "steady"
 until segregation sets in), or when the scene's ``end_time`` (the cap) is
 reached. Progress lines carry the latest
@@ -36,8 +38,11 @@ def _record(case: Path, **values) -> None:
 
 def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY_TOL,
                   progress_every: float = 10.0, out=sys.stdout, cap: float | None = None,
-                  thin: bool = True) -> int:
+                  thin: bool = True, average_revolutions: float = 1.0) -> int:
     """Run ``case`` until its Lacey index is steady or the cap; 0 on success.
+
+    ``average_revolutions`` is the span of the trailing mean the steady test
+    applies to (0: the written snapshots; see ``mixing_report``).
 
     ``cap`` [s] defaults to the scene's ``end_time``. With ``thin``, after
     each stretch's indices, the times older than a revolution keep only
@@ -66,7 +71,8 @@ def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY
         latest = times[-1] if times else 0.0
         if latest > 0:
             try:
-                summary = mixing_report(case, tol=tol)
+                summary = mixing_report(case, tol=tol,
+                                        average_revolutions=average_revolutions)
             except CaseError as err:
                 print(f"{case.name}: no mixing indices yet ({err})", file=out)
             else:
@@ -79,7 +85,8 @@ def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY
                               f" {case_size_mb(case):.0f} MB)", file=out)
                 steady = summary["steady_state_time_s"]["lacey"]
                 if math.isfinite(steady) and latest >= scene.min_revolutions * period - 1e-9:
-                    print(f"{case.name}: Lacey steady (within {tol}) from t = {steady:g} s"
+                    print(f"{case.name}: Lacey steady (its {average_revolutions:g}-revolution"
+                          f" mean within {tol}) from t = {steady:g} s"
                           f" ({steady / period:.2f} rev); stopping at t = {latest:g} s", file=out)
                     _record(case, steady_state_time_s=steady, stopped_because="steady")
                     return 0

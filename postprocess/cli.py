@@ -40,6 +40,9 @@ def main(argv: list[str] | None = None) -> int:
     ix.add_argument("--threshold", type=float, default=0.3,
                     help="total solids fraction above which a sample is bed (default 0.3)")
     ix.add_argument("--tol", type=float, default=0.01, help="steady-state tolerance per revolution")
+    ix.add_argument("--average-revolutions", type=float, default=1.0,
+                    help="the steady-state test applies to each index's trailing mean over"
+                         " this many revolutions; 0: to the snapshots (default 1)")
     ix.add_argument("--phases", nargs=2, metavar=("SMALL", "LARGE"))
     cp = sub.add_parser("compare", help="L1/L2 differences of the solids fractions of two cases")
     cp.add_argument("case_a", type=Path)
@@ -107,11 +110,15 @@ def main(argv: list[str] | None = None) -> int:
                 raise CaseError(f"parameter '--window' must be positive, got {args.window}")
             if not 0 <= args.threshold < 1:
                 raise CaseError(f"parameter '--threshold' must lie in [0, 1), got {args.threshold}")
+            if args.average_revolutions < 0:
+                raise CaseError("parameter '--average-revolutions' must not be negative,"
+                                f" got {args.average_revolutions}")
             sampling = Sampling(window=None if args.cells else args.window,
                                 threshold=args.threshold)
             print(sampling.describe())
             summary = mixing_report(args.case, sampling, tuple(args.phases) if args.phases else None,
-                                    tol=args.tol, out=sys.stdout)
+                                    tol=args.tol, out=sys.stdout,
+                                    average_revolutions=args.average_revolutions)
             print(summary_line(summary))
             print(f"-> {args.case}/postProcessing/indices.csv, indices.png, indices_summary.json")
         elif args.command == "compare":

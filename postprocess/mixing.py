@@ -66,8 +66,17 @@ def small_and_large(case: DrumCase, phases: tuple[str, str] | None = None
 
 def mixing_report(case_path: Path, sampling: Sampling = Sampling(),
                   phases: tuple[str, str] | None = None, tol: float = 0.01,
-                  out: TextIO | None = None) -> dict:
-    """Compute and write the indices of every complete time; return the summary."""
+                  out: TextIO | None = None, average_revolutions: float = 1.0) -> dict:
+    """Compute and write the indices of every complete time; return the summary.
+
+    Each index's steady-state time is the first from which its trailing mean
+    over ``average_revolutions`` stays within ``tol`` for a revolution
+    (:func:`postprocess.timeseries.steady_state_time`); 0 applies the
+    criterion to the written snapshots themselves.
+    """
+    if average_revolutions < 0:
+        raise ValueError("parameter 'average_revolutions' must not be negative,"
+                         f" got {average_revolutions}")
     case = DrumCase(case_path)
     a, b = small_and_large(case, phases)
     need = tuple(f"alpha.{p['name']}" for p in (a, b))
@@ -119,12 +128,15 @@ def mixing_report(case_path: Path, sampling: Sampling = Sampling(),
     time_series_plot(pp / "indices.png", t / case.period, series, "revolutions",
                      title=f"{case.scene['name']}: {a['name']} (small) / {b['name']} (large)")
     fit = fit_relaxation(t, series["depth_large"])
+    average = average_revolutions * case.period if average_revolutions else None
     summary = {
         "case": case.scene["name"], "small": a["name"], "large": b["name"],
         "sampling": sampling.describe(), "window_m": sampling.window,
         "threshold": sampling.threshold, "n_samples_last": rows[-1].get("n_samples"),
         "n_mean_last": rows[-1].get("n_mean"), "steady_tolerance": tol,
-        "steady_state_time_s": {name: steady_state_time(t, series[name], case.period, tol)
+        "steady_average_revolutions": average_revolutions,
+        "steady_state_time_s": {name: steady_state_time(t, series[name], case.period, tol,
+                                                        average_over=average)
                                 for name in (*INDEX_NAMES, "radial_segregation")},
         "tau_measure": "depth of the large phase below the free surface",
         "tau": {"fitted": fit.fitted, "reason": fit.reason, "tau_s": fit.tau,

@@ -23,15 +23,58 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def running_mean(t: np.ndarray, value: np.ndarray, span: float) -> np.ndarray:
+    """Trailing mean of ``value`` over ``span``: at t_k, the mean over (t_k - span, t_k].
+
+    NaN until the series spans ``span`` (t_k < t_0 + span), and where the
+    window holds a NaN.
+    """
+    t, value = np.asarray(t, dtype=float), np.asarray(value, dtype=float)
+    out = np.full(t.shape, np.nan)
+    eps = 1e-9 * span
+    for k in range(len(t)):
+        if t[k] < t[0] + span - eps:
+            continue
+        out[k] = np.mean(value[(t > t[k] - span + eps) & (t <= t[k] + eps)])
+    return out
+
+
 def steady_state_time(t: np.ndarray, value: np.ndarray, period: float,
-                      tol: float = 0.01) -> float:
+                      tol: float = 0.01, average_over: float | None = None) -> float:
     """First time from which ``value`` stays within ``tol`` for one ``period``.
 
-    Returns NaN when the series never settles (or is shorter than a period).
+    Parameters
+    ----------
+    t, value
+        The series.
+    period
+        How long the value must stay within ``tol`` (a revolution).
+    tol
+        The band, absolute.
+    average_over
+        With a span, the criterion applies to the trailing mean of the series
+        over that span (:func:`running_mean`), and the time returned is the
+        end of the first window that stays in the band. A snapshot index of
+        an avalanching bed swings by more than a useful tolerance from one
+        write to the next while its mean over a revolution is steady; the
+        mean needs the series to span ``average_over + period``.
+
+    Returns
+    -------
+    float
+        The time, or NaN when the series never settles (or is too short).
     """
     t, value = np.asarray(t, dtype=float), np.asarray(value, dtype=float)
     if tol <= 0:
         raise ValueError(f"parameter 'tol' must be positive, got {tol}")
+    if average_over is not None:
+        if average_over <= 0:
+            raise ValueError(f"parameter 'average_over' must be positive, got {average_over}")
+        value = running_mean(t, value, average_over)
+        first = np.flatnonzero(t >= t[0] + average_over * (1 - 1e-9)) if len(t) else []
+        if not len(first):
+            return math.nan
+        t, value = t[first[0]:], value[first[0]:]
     for k in range(len(t)):
         window = (t >= t[k]) & (t <= t[k] + period + 1e-9 * period)
         if t[-1] < t[k] + period * (1 - 1e-9):

@@ -27,20 +27,24 @@ def _case(tmp_path, coarse_case, **overrides):
 
 def test_stops_once_lacey_is_steady(tmp_path, coarse_case):
     # 60 rpm: a revolution is 1 s; with a tolerance of 1 any Lacey series is
-    # "steady" once it spans a revolution, so the run must stop after the
-    # first revolution, well before its cap of 3 s.
+    # "steady" once its mean over a revolution has a revolution after it, so
+    # the run must stop after the second revolution, before its cap of 3 s.
     case = _case(tmp_path, coarse_case, rpm=60.0, end_time=3.0, write_interval=0.25,
                  min_revolutions=1.0)
     out = io.StringIO()
     assert run_to_steady(case, tol=1.0, out=out) == 0
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     assert status["stopped_because"] == "steady"
-    assert status["sim_time"] == pytest.approx(1.0)
-    assert status["steady_state_time_s"] == pytest.approx(0.0)
-    assert "Lacey steady" in out.getvalue()
-    # the ETAs count to the earliest stop (1 revolution) and to the cap
+    assert status["sim_time"] == pytest.approx(2.0)
+    # the end of the first revolution-mean's window
+    assert status["steady_state_time_s"] == pytest.approx(1.0)
+    assert "Lacey steady (its 1-revolution mean within 1.0)" in out.getvalue()
+    # the ETAs count to the earliest stop (1 revolution) while before it,
+    # and to the cap
     lines = [ln for ln in out.getvalue().splitlines() if ln.lstrip().startswith("t =")]
-    assert lines and all("(to 1 s), " in ln and ln.count("(to 3 s)") == 1 for ln in lines), lines
+    first = [ln for ln in lines if float(ln.split()[2]) < 1.0]
+    assert first and all("(to 1 s), " in ln for ln in first), lines
+    assert all(ln.count("(to 3 s)") == 1 for ln in lines), lines
 
 
 def test_stops_at_the_cap_and_resumes_to_it(tmp_path, coarse_case):
@@ -61,10 +65,10 @@ def test_stops_at_the_cap_and_resumes_to_it(tmp_path, coarse_case):
 
 
 def test_not_before_min_revolutions(tmp_path, coarse_case):
-    # the same steady series, but two revolutions required first
+    # the snapshots themselves steady at once, but two revolutions required first
     case = _case(tmp_path, coarse_case, rpm=60.0, end_time=3.0, write_interval=0.25,
                  min_revolutions=2.0)
-    assert run_to_steady(case, tol=1.0, out=io.StringIO()) == 0
+    assert run_to_steady(case, tol=1.0, out=io.StringIO(), average_revolutions=0) == 0
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     assert status["stopped_because"] == "steady" and status["sim_time"] == pytest.approx(2.0)
     # the first revolution's times were thinned to their solids fractions,

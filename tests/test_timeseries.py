@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from postprocess.timeseries import fit_relaxation, steady_state_time
+from postprocess.timeseries import fit_relaxation, running_mean, steady_state_time
 
 
 def test_fit_recovers_tau_from_a_noisy_exponential():
@@ -50,3 +50,28 @@ def test_steady_state_is_nan_when_never_settled_or_too_short():
     t = np.arange(0, 100, 1.0)
     assert math.isnan(steady_state_time(t, np.sin(t), 30.0))
     assert math.isnan(steady_state_time(t[:10], np.ones(10), 30.0))
+
+
+def test_an_avalanching_index_is_steady_in_its_revolution_mean():
+    """Snapshot noise of +-0.02 hides a settled mean from the raw criterion."""
+    period = 30.0
+    t = np.arange(0, 301, 1.0)
+    rng = np.random.default_rng(3)
+    value = 0.94 + 0.06 * np.exp(-t / 5.0) + rng.uniform(-0.02, 0.02, t.size)
+    assert math.isnan(steady_state_time(t, value, period, tol=0.01))
+    ts = steady_state_time(t, value, period, tol=0.01, average_over=period)
+    # the first full revolution's mean still carries the start (0.06 * 5/30
+    # = 0.01 above the rest): steady from the end of about the second one
+    assert period <= ts <= 2.5 * period
+    # too short for a mean and a revolution after it
+    assert math.isnan(steady_state_time(t[:50], value[:50], period, average_over=period))
+    # a drift the mean follows is never steady
+    drift = 0.9 - 0.001 * t + rng.uniform(-0.02, 0.02, t.size)
+    assert math.isnan(steady_state_time(t, drift, period, tol=0.01, average_over=period))
+
+
+def test_running_mean_is_the_trailing_window_s():
+    t = np.arange(0, 10, 1.0)
+    m = running_mean(t, t, 3.0)
+    assert np.isnan(m[:3]).all()
+    assert m[3:] == pytest.approx(t[3:] - 1.0)     # mean of t-2, t-1, t
