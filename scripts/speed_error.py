@@ -64,33 +64,34 @@ from stability import check, healthy
 
 SCENE = "size"
 REFERENCE = "reference: maxCo 0.1"
-#: name -> overrides of the size scene, run in this order (two at a time);
-#: the model and loop variants keep the scene's time step (maxCo 1,
-#: maxDeltaT 5e-3), "maxCo 1 (scene)":
-#: the reference and the study's setting first (the longest), then the
-#: time step and mesh, then the model and loop variants; the slowest last
-#: (no solid-solid drag: a step of 2e-4 s; 22000 cells: 5.5 times the
-#: step's cost), the ones to leave out when short of time (``--only``).
+#: name -> overrides of the size scene, run in this order; the model and
+#: loop variants keep the scene's time step (maxCo 1, maxDeltaT 5e-3),
+#: "maxCo 1 (scene)". The reference and the study's setting first (the
+#: longest), then the scene's own setting and the cheaper ones the defaults
+#: could take (fewer outer correctors, larger steps, the coarse mesh), then
+#: the model and loop variants; the slowest last (no solid-solid drag: a
+#: step of 2e-4 s; 22000 cells: 5.5 times the step's cost), the ones to
+#: leave out when short of time (``--only``).
 VARIANTS: dict[str, dict] = {
     REFERENCE: {"max_co": 0.1},
     "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
     "maxCo 1 (scene)": {},
-    "maxCo 2, maxDeltaT 2e-2": {"max_co": 2.0, "max_delta_t": 2e-2},
+    "1 outer corrector": {"n_outer_correctors": 1},
     "maxCo 1, maxDeltaT 1e-2": {"max_delta_t": 1e-2},
+    "maxCo 2, maxDeltaT 2e-2": {"max_co": 2.0, "max_delta_t": 2e-2},
     "1400 cells": {"cells": 1400},
     "1400 cells, maxCo 2, maxDeltaT 2e-2": {"cells": 1400, "max_co": 2.0, "max_delta_t": 2e-2},
-    "1 outer corrector": {"n_outer_correctors": 1},
     "2 outer correctors": {"n_outer_correctors": 2},
     "upwind": {"alpha_scheme": "upwind", "u_scheme": "upwind",
                "theta_scheme": "upwind"},
     "maxCo 0.5": {"max_co": 0.5},
-    "maxCo 0.25": {"max_co": 0.25},
     "equilibrium Theta": {"equilibrium": True},
     "mixture-referenced p_rgh": {"buoyancy_reference": "mixture"},
     # the friction of session 5 (Schaeffer, 45 deg, on pf alone), with the
     # current defaults otherwise
     "Schaeffer 45 deg on pf": dict(SESSION5_DEFAULTS),
     "alphaMinFriction 0.5": {"alpha_min_friction": 0.5},
+    "maxCo 0.25": {"max_co": 0.25},
     # (a no-op in reactingMultiphaseEulerFoam, whose v1912 sources never read
     # momentumPredictor: measured bit-identical to the default; kept as the proof)
     "momentum predictor": {"momentum_predictor": True},
