@@ -19,8 +19,10 @@ Each case is named from its axis values (``fill0.1_rpm2``), so a name means
 the same parameters in every invocation. Cases are generated with
 :func:`cases.generate.generate` (the scene table stays the one source of
 truth) and run through their own ``Allrun`` by foamlib's
-:class:`~foamlib.AsyncFoamCase` (its ``max_cpus`` bounds how many run at
-once) or, with ``--slurm``, :class:`~foamlib.AsyncSlurmFoamCase`. A failed
+:class:`~foamlib.AsyncFoamCase` (``max_parallel`` cores at once) or, with
+``--slurm``, :class:`~foamlib.AsyncSlurmFoamCase`
+(:func:`cases.batch.run_cases`: a stop signal makes the running cases write
+their time and stop, and starts no other). A failed
 case is recorded with its log tail and the others go on; a second invocation
 skips the cases that finished (and those that failed, unless asked to retry
 them) and resumes the interrupted ones. ``results.csv`` has a row per case
@@ -46,6 +48,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from cases.batch import run_cases
 from cases.generate import generate, has_results
 from cases.scene import Scene, SceneError, from_mapping, load_scene
 from postprocess.mixing import final_indices
@@ -176,25 +179,6 @@ def _log_tail(case: Path, solver: str, lines: int = 15) -> str:
     return ""
 
 
-async def _run_all(sweep: Sweep, todo: list[SweepCase], slurm: bool) -> dict[str, str]:
-    from foamlib import AsyncFoamCase, AsyncSlurmFoamCase
-
-    AsyncFoamCase.max_cpus = sweep.max_parallel
-    errors: dict[str, str] = {}
-
-    async def one(point: SweepCase) -> None:
-        path = sweep.output / point.name
-        cls = AsyncSlurmFoamCase if slurm else AsyncFoamCase
-        kwargs = {"fallback": True} if slurm else {}
-        try:
-            await cls(path).run(cpus=point.scene.n_procs, log=False, **kwargs)
-        except Exception as err:    # a failed case must not stop the others
-            errors[point.name] = f"{type(err).__name__}: {err}"
-
-    await asyncio.gather(*(one(p) for p in todo))
-    return errors
-
-
 #: Statuses a new invocation leaves alone (``retry_failed`` re-runs the latter two).
 DONE, FAILED = ("finished",), ("failed", "diverged")
 
@@ -219,7 +203,10 @@ def run_sweep(sweep: Sweep, slurm: bool = False, retry_failed: bool = False, out
     if out is not None:
         print(f"sweep {sweep.spec_path.name}: {len(sweep.cases)} cases, {len(todo)} to run,"
               f" {sweep.max_parallel} at once, in {sweep.output}", file=out, flush=True)
-    errors = asyncio.run(_run_all(sweep, todo, slurm)) if todo else {}
+    paths = [sweep.output / p.name for p in todo]
+    errors = (asyncio.run(run_cases(paths, sweep.max_parallel, slurm=slurm,
+                                    cpus={sweep.output / p.name: p.scene.n_procs for p in todo}))
+              if todo else {})
     table = write_results(sweep, errors)
     write_comparison(sweep, out)
     return table

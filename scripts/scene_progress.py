@@ -57,15 +57,23 @@ def progress_row(scene: str, case: Path) -> str:
             f" | {turning} |")
 
 
+def progress_table(cases_dir: Path, scenes: list[str] | None = None) -> str:
+    """The Markdown table of ``scenes`` (default: the table's bidisperse scenes).
+
+    Scenes with one solid are left out: the table is about mixing.
+    """
+    names = [s for s in (scenes if scenes is not None else load_table())
+             if len(load_scene(s).phases) == 2]
+    head = ("| scene | simulated | revolutions | wall s/rev | state | latest Lacey"
+            " | passive rotation |\n|---|---|---|---|---|---|---|")
+    return "\n".join([head, *(progress_row(s, cases_dir / s) for s in names)])
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases-dir", type=Path, default=ROOT / "cases")
     args = parser.parse_args(argv)
-    print("| scene | simulated | revolutions | wall s/rev | state | latest Lacey"
-          " | passive rotation |\n|---|---|---|---|---|---|---|")
-    for scene in load_table():
-        if len(load_scene(scene).phases) == 2:
-            print(progress_row(scene, args.cases_dir / scene))
+    print(progress_table(args.cases_dir))
     return 0
 
 
