@@ -81,6 +81,10 @@ VARIANTS: dict[str, dict] = {
     "maxCo 2, maxDeltaT 2e-2": {"max_co": 2.0, "max_delta_t": 2e-2},
     "1400 cells": {"cells": 1400},
     "1400 cells, maxCo 2, maxDeltaT 2e-2": {"cells": 1400, "max_co": 2.0, "max_delta_t": 2e-2},
+    # the cheap settings together: the candidates for a faster default
+    "1 outer corrector, maxDeltaT 1e-2": {"n_outer_correctors": 1, "max_delta_t": 1e-2},
+    "1 outer corrector, maxCo 2, maxDeltaT 2e-2": {"n_outer_correctors": 1, "max_co": 2.0,
+                                                   "max_delta_t": 2e-2},
     "2 outer correctors": {"n_outer_correctors": 2},
     "upwind": {"alpha_scheme": "upwind", "u_scheme": "upwind",
                "theta_scheme": "upwind"},
