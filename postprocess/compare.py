@@ -147,28 +147,41 @@ def varying_keys(cases: list[DrumCase]) -> list[str]:
 
 
 def montage(cases: list[DrumCase], path: Path, time: float | None = None,
-            label_keys: list[str] | None = None) -> Path:
-    """Maps of every case (rows) and solid phase (columns) on one colour scale."""
+            label_keys: list[str] | None = None, by_position: bool = False) -> Path:
+    """Maps of every case (rows) and solid phase (columns) on one colour scale.
+
+    A column is a phase name, or with ``by_position`` a phase's place in its
+    scene (first solid, second solid): cases whose phases have different
+    names (the study's scenes) then share two columns.
+    """
     if not cases:
         raise CaseError("montage needs at least one case")
     keys = label_keys if label_keys is not None else varying_keys(cases)
-    phases = sorted({p for c in cases for p in c.solid_phases},
-                    key=lambda p: min(c.solid_phases.index(p) for c in cases if p in c.solid_phases))
+    if by_position:
+        columns = list(range(max(len(c.solid_phases) for c in cases)))
+    else:
+        columns = sorted({p for c in cases for p in c.solid_phases},
+                         key=lambda p: min(c.solid_phases.index(p) for c in cases
+                                           if p in c.solid_phases))
     vmax = max(float(c.scene["alpha_max"]) for c in cases)
-    fig, axes = plt.subplots(len(cases), len(phases), figsize=(3.4 * len(phases) + 1.2, 3.4 * len(cases)),
-                             squeeze=False)
+    fig, axes = plt.subplots(len(cases), len(columns),
+                             figsize=(3.4 * len(columns) + 1.2, 3.4 * len(cases)), squeeze=False)
     coll = None
     for row, case in zip(axes, cases):
         times = case.times()
         if not times:
             raise CaseError(f"{case.path}: no complete written time")
         t = times[-1] if time is None else min(times, key=lambda x: abs(x - time))
-        for ax, phase in zip(row, phases):
-            if phase in case.solid_phases:
+        names = case.solid_phases
+        for ax, column in zip(row, columns):
+            phase = (names[column] if column < len(names) else None) if by_position else column
+            if phase in names:
+                grain = next(p for p in case.scene["phases"] if p["name"] == phase)
                 coll = draw_map(ax, case.mesh, case.field(f"alpha.{phase}", t), vmax,
                                 case.scene["drum_diameter"] / 2,
-                                title=f"alpha.{phase}\n{_label(case, keys)}\nt = {t:g} s"
-                                      f" ({t / case.period:.2f} rev)")
+                                title=f"alpha.{phase} ({1e6 * grain['diameter']:.0f} um,"
+                                      f" {grain['density']:.0f} kg/m3)\n{_label(case, keys)}"
+                                      f"\nt = {t:g} s ({t / case.period:.2f} rev)")
             else:
                 ax.axis("off")
     fig.colorbar(coll, ax=axes.ravel().tolist(), shrink=0.6, label="volume fraction")

@@ -7,7 +7,9 @@ from 0 to alphaMax, real cell polygons):
 - ``fig2-3_size.png``: the size scene, 175 um and 1000 um (study Figs 2-3);
 - ``fig4-5_density.png``: the density scene, 1760 and 3000 kg/m3 (Figs 4-5);
 - ``fig6-7_fill.png``: fill10, fill15, fill20 (rows), CaCO3 and Al2O3
-  (columns) (Figs 6-7).
+  (columns) (Figs 6-7);
+- ``fig2-7_study.png``: all of them in one figure, a row per scene, the
+  first and the second solid in two columns (each panel names its grains).
 
 Table (``study_vs_ours.csv``, also printed as Markdown): per scene, what the
 study reports and what our run shows (``verdict``: mixed or segregated by
@@ -45,6 +47,9 @@ FIGURES = {
     "fig4-5_density.png": ["density"],
     "fig6-7_fill.png": ["fill10", "fill15", "fill20"],
 }
+#: the study's Figures 2-7 in one figure: a row per scene, the first and the
+#: second solid in two columns
+ALL_FIGURES = "fig2-7_study.png"
 
 #: what the study reports (seeds/003, section 3)
 STUDY = {
@@ -65,9 +70,10 @@ LACEY_MIXED = 0.95
 def verdict(row: dict) -> str:
     """What our run shows, in the words of the study's conclusions.
 
-    Mixed or segregated by the Lacey index against :data:`LACEY_MIXED`,
-    and where the small (or light) phase sits by the sign of the radial
-    segregation index, each with its number.
+    Mixed or segregated by the Lacey index against :data:`LACEY_MIXED`;
+    where the small (or light) phase sits by the sign of the radial
+    segregation index and, where the depths are known, by its mean depth
+    below the free surface against the other phase's; each with its number.
     """
     lacey, radial = row["lacey"], row["radial_segregation"]
     if not math.isfinite(lacey):
@@ -75,8 +81,13 @@ def verdict(row: dict) -> str:
     state = "mixed" if lacey >= LACEY_MIXED else "segregated"
     if not math.isfinite(radial):
         return f"{state} (Lacey {lacey:.2f})"
-    where = "nearer the bed's core" if radial > 0 else "nearer the surface and wall"
-    return f"{state} (Lacey {lacey:.2f}); the small (or light) phase {where} (radial {radial:+.3f})"
+    where = "nearer the bed's core" if radial > 0 else "outside the bed's core"
+    text = f"{state} (Lacey {lacey:.2f}); the small (or light) phase {where} (radial {radial:+.3f})"
+    gap = row.get("depth_small", math.nan) - row.get("depth_large", math.nan)
+    if math.isfinite(gap):
+        text += (f", {1e3 * abs(gap):.1f} mm {'deeper' if gap > 0 else 'shallower'} below the"
+                 " surface than the other")
+    return text
 
 
 def fill_effect(rows: list[dict]) -> str:
@@ -99,22 +110,27 @@ def _ours(case_dir: Path) -> dict:
     return {**final_indices(case_dir), "run": run}
 
 
+def _drawable(case_dir: Path) -> DrumCase | None:
+    """The case, if it has a written time to draw."""
+    try:
+        case = DrumCase(case_dir)
+        return case if case.times() else None
+    except CaseError:
+        return None
+
+
 def study_figures(cases_dir: Path, out: Path) -> list[dict]:
     """Write the figures and the table; return the table's rows."""
     out.mkdir(parents=True, exist_ok=True)
     for figure, scenes in FIGURES.items():
-        cases = []
-        for scene in scenes:
-            try:
-                case = DrumCase(cases_dir / scene)
-                if case.times():
-                    cases.append(case)
-            except CaseError:
-                pass
+        cases = [c for c in (_drawable(cases_dir / s) for s in scenes) if c]
         if cases:
             print(montage(cases, out / figure, label_keys=["fill"] if len(scenes) > 1 else []))
         else:
             print(f"{figure}: none of {', '.join(scenes)} has run")
+    ran = [c for c in (_drawable(cases_dir / s) for f in FIGURES.values() for s in f) if c]
+    if ran:
+        print(montage(ran, out / ALL_FIGURES, label_keys=["name", "fill"], by_position=True))
     rows = [{"scene": s, "study": STUDY[s], **_ours(cases_dir / s)} for s in STUDY]
     for row in rows:
         row["ours"] = verdict(row)

@@ -19,7 +19,10 @@ def test_verdict_names_the_state_and_the_side_with_their_numbers():
     assert verdict({"lacey": 0.62, "radial_segregation": 0.041}) == (
         "segregated (Lacey 0.62); the small (or light) phase nearer the bed's core (radial +0.041)")
     assert verdict({"lacey": 0.99, "radial_segregation": -0.01}).startswith("mixed (Lacey 0.99);")
-    assert "surface" in verdict({"lacey": 0.99, "radial_segregation": -0.01})
+    assert "outside the bed's core" in verdict({"lacey": 0.99, "radial_segregation": -0.01})
+    deep = verdict({"lacey": 0.93, "radial_segregation": -0.08, "depth_small": 0.0201,
+                    "depth_large": 0.0180})
+    assert deep.endswith("2.1 mm deeper below the surface than the other"), deep
     assert verdict({"lacey": nan, "radial_segregation": nan}) == "-"
     rows = [{"scene": "fill10", "lacey": 0.80}, {"scene": "fill15", "lacey": 0.85},
             {"scene": "fill20", "lacey": nan}, {"scene": "size", "lacey": 0.1}]
@@ -44,6 +47,8 @@ def test_figures_and_table_from_what_has_run(tmp_path, coarse_case):
     out = tmp_path / "study"
     rows = {r["scene"]: r for r in study_figures(cases, out)}
     assert (out / "fig2-3_size.png").stat().st_size > 10_000
+    # the study's Figures 2-7 in one: a row per scene that ran
+    assert (out / "fig2-7_study.png").stat().st_size > 10_000
     assert not (out / "fig6-7_fill.png").exists()
     assert rows["size"]["revolutions"] == pytest.approx(0.2 / 30, rel=1e-6)
     assert 0.9 < rows["size"]["lacey"] <= 1.05  # a well-mixed start
