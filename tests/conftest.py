@@ -39,6 +39,23 @@ def run(cmd: list[str], cwd: Path, log: str) -> subprocess.CompletedProcess:
     return proc
 
 
+def stop_once_stepping(proc: subprocess.Popen, log: Path, steps: int = 5,
+                       timeout: float = 300) -> tuple[str, str]:
+    """SIGTERM ``proc`` once the solver log ``log`` shows ``steps`` time steps; its output.
+
+    Fails the test if ``proc`` ends first or the steps take over ``timeout`` s.
+    """
+    import signal
+    import time
+
+    deadline = time.monotonic() + timeout
+    while not (log.exists() and log.read_text().count("\nTime = ") > steps):
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(1)
+    proc.send_signal(signal.SIGTERM)
+    return proc.communicate(timeout=timeout)
+
+
 BOX = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
 convertToMeters 1;
 vertices ( (0 0 0) ({L} 0 0) ({L} {H} 0) (0 {H} 0) (0 0 0.01) ({L} 0 0.01) ({L} {H} 0.01) (0 {H} 0.01) );

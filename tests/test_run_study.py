@@ -4,14 +4,12 @@ from __future__ import annotations
 
 import csv
 import json
-import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
-from conftest import ROOT, requires_openfoam
+from conftest import ROOT, requires_openfoam, stop_once_stepping
 
 pytestmark = [requires_openfoam, pytest.mark.openfoam]
 
@@ -35,12 +33,7 @@ def test_a_stopped_study_resumes_and_summarises_every_scene(tmp_path):
     cases = tmp_path / "cases"
     proc = _study(tmp_path)
     log = cases / "size" / "log.reactingMultiphaseEulerFoam"
-    deadline = time.monotonic() + 300
-    while not (log.exists() and log.read_text().count("\nTime = ") > 5):
-        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
-        time.sleep(1)
-    proc.send_signal(signal.SIGTERM)
-    stdout, stderr = proc.communicate(timeout=300)
+    stdout, stderr = stop_once_stepping(proc, log)
     assert proc.returncode == 1, stdout + stderr
     assert "size: stopped or failed" in stdout and "density: not started" in stdout
     assert _status(cases / "size")["status"] == "interrupted"

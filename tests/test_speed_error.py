@@ -88,11 +88,9 @@ sys.exit(speed_error.main(["--jobs", "1", "--workdir", {work!r}, "--horizon", "5
 @pytest.mark.openfoam
 def test_a_stopped_study_writes_the_running_variant_and_starts_no_other(tmp_path):
     """SIGTERM to the study alone: its worker writes a time and stops, no pipe breaks."""
-    import signal
     import subprocess
-    import time
 
-    from conftest import ROOT
+    from conftest import ROOT, stop_once_stepping
 
     work = tmp_path / "work"
     script = STOPPED_STUDY.format(scripts=str(ROOT / "scripts"), work=str(work),
@@ -100,12 +98,7 @@ def test_a_stopped_study_writes_the_running_variant_and_starts_no_other(tmp_path
     proc = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     log = work / "reference__maxCo_0_1" / "log.reactingMultiphaseEulerFoam"
-    deadline = time.monotonic() + 300
-    while not (log.exists() and log.read_text().count("\nTime = ") > 5):
-        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
-        time.sleep(1)
-    proc.send_signal(signal.SIGTERM)
-    stdout, stderr = proc.communicate(timeout=300)
+    stdout, stderr = stop_once_stepping(proc, log)
     assert proc.returncode == 1
     assert "Traceback" not in stderr, stderr
     assert "stopped by a signal" in stdout
