@@ -8,7 +8,9 @@ discretisation. Each runs ``--horizon`` simulated seconds and is compared
 with the reference run (``REFERENCE``: the 5456-cell mesh at maxCo 0.1) at
 the same times:
 
-- ``lacey_error``: |Lacey - Lacey_ref| at the horizon;
+- ``lacey_error``: |Lacey - Lacey_ref| at the horizon, and
+  ``lacey_window_error``: the same for the Lacey index averaged over the
+  measuring window (the tolerance's: see below);
 - ``centroid_error_mm``: distance between the small phase's centroids at the
   horizon;
 - ``map_l1_rel``: L1 of each solid's alpha map against the reference's, on
@@ -30,7 +32,9 @@ solver's peak resident memory. Health as in ``scripts/stability.py``.
 
 A variant is ``healthy`` by the stability suite's checks (no NaN, packing,
 solids mass drift below 1e-6, bounded Theta) and ``within_tolerance`` when
-healthy with ``lacey_error <= 0.02`` and ``map_l1_rel <= 0.05``; the Pareto
+healthy with ``lacey_window_error <= 0.02`` and ``map_l1_rel <= 0.05``, both
+on window means: a snapshot of the avalanching bed swings the Lacey index
+by about 0.02 from one written second to the next; the Pareto
 front is drawn through healthy variants only. Writes the table (CSV), after every finished
 variant, and the speed-against-error plot (PNG, Pareto front marked).
 Cases live in ``--workdir`` and resume when the script is run again.
@@ -116,7 +120,7 @@ DEFAULTS: dict[str, dict] = {
 OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),
            "session4": (Path("run/speed_error"), Path("docs/results/speed_error_session4.csv"))}
 #: bump when measure() changes: cached measures of another version are redone
-MEASURE_VERSION = 4
+MEASURE_VERSION = 5
 LACEY_TOL = 0.02
 MAP_TOL = 0.05
 
@@ -188,6 +192,9 @@ def measure(case: Path, window_start: float) -> dict:
     row.update({
         "horizon_s": float(last["time"]), "window": window,
         "lacey": float(last["lacey"]),
+        "lacey_window": float(np.mean([float(r["lacey"]) for r in indices
+                                       if float(r["time"]) >= window_start - 1e-9]))
+        if window else math.nan,
         "centroid_small_mm": [1e3 * float(last["x_small"]), 1e3 * float(last["y_small"])],
         "angle_deg": float(np.nanmean(angles)) if n_angles else math.nan,
         "angle_se_deg": float(np.nanstd(angles) / math.sqrt(n_angles)) if n_angles > 1
@@ -238,6 +245,7 @@ def errors(case: Path, row: dict, ref_case: Path, ref: dict) -> dict:
     shared = [t for t in row["window"] if any(abs(t - s) < 1e-6 for s in ref["window"])]
     return {
         "lacey_error": abs(row["lacey"] - ref["lacey"]),
+        "lacey_window_error": abs(row["lacey_window"] - ref["lacey_window"]),
         "centroid_error_mm": math.dist(row["centroid_small_mm"], ref["centroid_small_mm"]),
         # NaN with no shared time in the window (a horizon before its start)
         "map_l1_rel": map_error(c, r, shared, shared) if shared else math.nan,
@@ -247,7 +255,8 @@ def errors(case: Path, row: dict, ref_case: Path, ref: dict) -> dict:
     }
 
 
-ERROR_KEYS = ("lacey_error", "centroid_error_mm", "map_l1_rel", "snapshot_map_l1_rel",
+ERROR_KEYS = ("lacey_error", "lacey_window_error", "centroid_error_mm", "map_l1_rel",
+              "snapshot_map_l1_rel",
               "angle_error_deg", "active_layer_error_mm")
 
 
@@ -283,10 +292,12 @@ def plot(rows: list[dict], path: Path, reference: str = REFERENCE) -> Path:
     import matplotlib.pyplot as plt
 
     front = pareto(rows)
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.5))
+    fig, axes = plt.subplots(1, 3, figsize=(19, 5.5))
     for ax, key, label, tol in ((axes[0], "map_l1_rel", "alpha map L1 / mean alpha (window mean)",
                                  MAP_TOL),
-                                (axes[1], "angle_error_deg", "angle of repose error [deg]", None)):
+                                (axes[1], "lacey_window_error", "Lacey index error (window mean)",
+                                 LACEY_TOL),
+                                (axes[2], "angle_error_deg", "angle of repose error [deg]", None)):
         pts = [r for r in rows if math.isfinite(r.get(key, math.nan)) and r["variant"] != reference]
         for r in pts:
             on_front = r["variant"] in front and key == "map_l1_rel"
@@ -347,7 +358,7 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
         if (ref is not None and m["status"] == "finished" and ref["status"] == "finished"
                 and "error" not in m and "error" not in ref):
             row.update(errors(cases[name], m, cases[reference], ref))
-            row["within_tolerance"] = (row["healthy"] and row["lacey_error"] <= LACEY_TOL
+            row["within_tolerance"] = (row["healthy"] and row["lacey_window_error"] <= LACEY_TOL
                                        and row["map_l1_rel"] <= MAP_TOL)
         if study is not None and "error" not in m:
             row["speed_up_vs_study"] = study["wall_s_per_rev"] / m["wall_s_per_rev"]
@@ -392,7 +403,7 @@ def main(argv: list[str] | None = None) -> int:
             return
         write_table(args.output, rows)
         plot(rows, args.output.with_suffix(".png"), args.reference)
-        keys = ("variant", "cells", "status", "healthy", "wall_s_per_rev", "lacey_error",
+        keys = ("variant", "cells", "status", "healthy", "wall_s_per_rev", "lacey_window_error",
                 "map_l1_rel", "snapshot_map_l1_rel", "angle_error_deg", "within_tolerance")
         print(" | ".join(keys))
         for r in rows:

@@ -58,6 +58,8 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     ref, cheap, broken = rows[speed_error.REFERENCE], rows["fixed dt 2e-3"], rows["unknown scheme"]
     assert ref["status"] == cheap["status"] == "finished"
     assert float(ref["map_l1_rel"]) == 0.0 and float(ref["lacey_error"]) == 0.0
+    assert float(ref["lacey_window_error"]) == 0.0
+    assert math.isfinite(float(cheap["lacey_window_error"]))
     # the cheaper run (its steps are not the reference's: at rest both
     # adjustable runs would grow the same steps) differs from the reference
     assert cheap["healthy"] == "True"
