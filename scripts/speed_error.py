@@ -69,8 +69,9 @@ from stability import check, healthy
 SCENE = "size"
 REFERENCE = "reference: maxCo 0.1"
 #: name -> overrides of the size scene, run in this order; the model and
-#: loop variants keep the scene's time step (maxCo 1, maxDeltaT 5e-3),
-#: "maxCo 1 (scene)". The reference and the study's setting first (the
+#: loop variants keep the time step of the scenes when the study started
+#: (maxCo 1, maxDeltaT 5e-3), "maxCo 1, maxDeltaT 5e-3". The reference and
+#: the study's setting first (the
 #: longest), then the scene's own setting and the cheaper ones the defaults
 #: could take (fewer outer correctors, larger steps, the coarse mesh), then
 #: the model and loop variants; the slowest last (no solid-solid drag: a
@@ -79,8 +80,9 @@ REFERENCE = "reference: maxCo 0.1"
 VARIANTS: dict[str, dict] = {
     REFERENCE: {"max_co": 0.1},
     "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
-    "maxCo 1 (scene)": {},
+    "maxCo 1, maxDeltaT 5e-3": {},
     "1 outer corrector": {"n_outer_correctors": 1},
+    # the bidisperse scenes' step since session 8, chosen from this table
     "maxCo 1, maxDeltaT 1e-2": {"max_delta_t": 1e-2},
     "maxCo 2, maxDeltaT 2e-2": {"max_co": 2.0, "max_delta_t": 2e-2},
     "1400 cells": {"cells": 1400},
@@ -113,7 +115,10 @@ STUDY = "fixed dt 1e-3 (study)"
 #: docs/results/speed_error_session4.csv was measured; pinned, so that a
 #: rerun or a new variant stays comparable with it.
 DEFAULTS: dict[str, dict] = {
-    "current": {},
+    # the table's defaults when this study started (session 7), with the
+    # step they had then: the bidisperse scenes' cap went to 1e-2 s on the
+    # study's own evidence, and the variants measured before stay comparable
+    "current": {"max_delta_t": 5e-3},
     "session4": {**SESSION4_DEFAULTS, "delta_t": 1e-3},
 }
 #: where each defaults' cases and table go unless told

@@ -28,8 +28,9 @@ def test_variants_change_the_named_defaults_only():
     """--defaults session4 pins that session's scene defaults under every variant."""
     from cases.scene import load_scene
 
-    now = speed_error.variant_scene("maxCo 1 (scene)", 10.0, 0.25)
-    assert now == load_scene("size", end_time=10.0, write_interval=0.25, stop_when_steady=False)
+    now = speed_error.variant_scene("maxCo 1, maxDeltaT 5e-3", 10.0, 0.25)
+    assert now == load_scene("size", end_time=10.0, write_interval=0.25, stop_when_steady=False,
+                             max_delta_t=5e-3)
     old = speed_error.variant_scene("maxCo 0.5", 10.0, 0.25, "session4")
     assert (old.face_momentum, old.friction_angle, old.delta_t, old.max_co) == (False, 40.0, 1e-3, 0.5)
     assert old.frictional_stress_model == "JohnsonJacksonSchaeffer"
