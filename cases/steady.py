@@ -36,6 +36,17 @@ def _record(case: Path, **values) -> None:
     path.write_text(json.dumps(status, indent=2) + "\n")
 
 
+def next_check(latest: float, stretch: float, earliest: float, cap: float) -> float:
+    """The end of the next stretch: a stretch on, but no later than the earliest stop or the cap.
+
+    A run resumed off the revolution grid would otherwise first check
+    (and so could first stop) up to a stretch after ``earliest``, the time
+    ``min_revolutions`` allows it to stop at.
+    """
+    target = min(latest + stretch, cap)
+    return earliest if latest < earliest < target else target
+
+
 def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY_TOL,
                   progress_every: float = 10.0, out=sys.stdout, cap: float | None = None,
                   thin: bool = True, average_revolutions: float = 1.0) -> int:
@@ -95,10 +106,10 @@ def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY
                   " yet steady", file=out)
             _record(case, steady_state_time_s=math.nan, stopped_because="cap")
             return 0
-        target = min(latest + check_revolutions * period, cap)
+        earliest = scene.min_revolutions * period
+        target = next_check(latest, check_revolutions * period, earliest, cap)
         # the ETAs to the earliest stop (min_revolutions) and to the cap: the
         # stretch's own end is only the next check
-        earliest = scene.min_revolutions * period
         ends = (earliest, cap) if latest < earliest < cap else (cap,)
         rc = run_case(case, end_time=target, progress_every=progress_every, out=out, note=note,
                       eta_end=ends)

@@ -11,10 +11,19 @@ import pytest
 
 from cases.generate import generate
 from cases.scene import SceneError, load_scene
-from cases.steady import run_to_steady
+from cases.steady import next_check, run_to_steady
 from conftest import requires_openfoam, run
 
+# (the first test needs no OpenFOAM; the others run it)
 pytestmark = [requires_openfoam, pytest.mark.openfoam]
+
+
+def test_a_stretch_ends_at_the_earliest_stop():
+    # resumed at 86.3 s, one revolution (30 s) a stretch, 5 revolutions first
+    assert next_check(86.3, 30.0, 150.0, 600.0) == pytest.approx(116.3)
+    assert next_check(146.3, 30.0, 150.0, 600.0) == 150.0      # not 176.3
+    assert next_check(150.0, 30.0, 150.0, 600.0) == 180.0
+    assert next_check(590.0, 30.0, 150.0, 600.0) == 600.0      # the cap
 
 
 def _case(tmp_path, coarse_case, **overrides):
