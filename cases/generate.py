@@ -337,17 +337,21 @@ def main(argv: list[str] | None = None) -> int:
                   f" (bed depth {scene.bed_depth * 1e3:.1f} mm), {scene.rpm:g} rpm,"
                   f" Fr = {scene.froude:.2e}")
         elif args.command == "run":
-            from cases.run import run_case
+            from cases.run import Tee, run_case
 
             scene = read_scene(args.case)
             for line in table_differences(scene):
                 print(f"drum-case: note: {line}", file=sys.stderr)
-            if args.until_steady or (scene.stop_when_steady and not args.no_resume
-                                     and args.end_time is None):
-                from cases.steady import run_to_steady
+            with open(Path(args.case) / "log.drum-case", "a") as log:
+                out = Tee(sys.stdout, log)
+                if args.until_steady or (scene.stop_when_steady and not args.no_resume
+                                         and args.end_time is None):
+                    from cases.steady import run_to_steady
 
-                return run_to_steady(args.case, cap=args.end_time, thin=not args.keep_all_times)
-            return run_case(args.case, resume=not args.no_resume, end_time=args.end_time)
+                    return run_to_steady(args.case, cap=args.end_time, out=out,
+                                         thin=not args.keep_all_times)
+                return run_case(args.case, resume=not args.no_resume, end_time=args.end_time,
+                                out=out)
         elif args.command == "sweep":
             from cases.sweep import load_sweep, run_sweep
 

@@ -332,6 +332,28 @@ def _is_time(name: str, t: float) -> bool:
         return False
 
 
+class Tee:
+    """A text stream writing (and flushing) every line to several streams.
+
+    ``drum-case run`` prints its progress to the terminal and to the case's
+    ``log.drum-case``: whoever started it (a sweep, foamlib, ``nohup``), the
+    progress of a case can be read in the case.
+    """
+
+    def __init__(self, *streams):
+        self.streams = streams
+
+    def write(self, text: str) -> int:
+        for stream in self.streams:
+            stream.write(text)
+            stream.flush()
+        return len(text)
+
+    def flush(self) -> None:
+        for stream in self.streams:
+            stream.flush()
+
+
 def run_case(case: Path, resume: bool = True, end_time: float | None = None,
              progress_every: float = 10.0, out=sys.stdout,
              note: Callable[[], str] | None = None, align_writes: bool = True,

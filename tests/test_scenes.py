@@ -75,6 +75,8 @@ def test_every_scene_runs_a_short_coarse_version(name, tmp_path, coarse_case):
     shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
     run(["./Allrun", "-mesh"], case, "Allrun.mesh")
     run(["drum-case", "run", "."], case, "drum-case.run")
+    # the progress is in the case too, whoever reads the driver's output
+    assert "  t = " in (case / "log.drum-case").read_text()
     c = DrumCase(case)
     times = c.times()
     assert times[-1] == pytest.approx(0.1)
