@@ -81,8 +81,8 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
         errors = asyncio.run(run_cases(todo, jobs, cpus=cpus))
     for name, case in cases.items():
         if name in errors:
-            state = "not started" if errors[name] == NOT_STARTED else "stopped or failed"
-            print(f"{name}: {state}: {errors[name]}", file=out, flush=True)
+            state = "" if errors[name] == NOT_STARTED else "stopped or failed: "
+            print(f"{name}: {state}{errors[name]}", file=out, flush=True)
         if (case / "postProcessing" / "bed.csv").exists():
             summarize(case, results / name)
             print(f"{name}: summary in {results / name}", file=out, flush=True)
