@@ -371,6 +371,28 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
     return rows
 
 
+def _number(text: str, fmt: str) -> str:
+    return format(float(text), fmt) if text not in ("", None) else "-"
+
+
+def markdown(table: Path) -> str:
+    """The README's table of a study's CSV: costs, errors, health, verdict."""
+    from postprocess.tables import markdown_table, read_table
+
+    rows = read_table(table)
+    return markdown_table(
+        ["variant", "cells", "wall s / rev", "speed-up over the study's dt", "Lacey error (window)",
+         "Lacey error (horizon)", "map L1 (window)", "angle error [deg]",
+         "active layer error [mm]", "healthy", "within tolerance"],
+        [[r["variant"], r["cells"], _number(r["wall_s_per_rev"], ".0f"),
+          _number(r.get("speed_up_vs_study", ""), ".1f"),
+          _number(r.get("lacey_window_error", ""), ".3f"),
+          _number(r.get("lacey_error", ""), ".3f"), _number(r.get("map_l1_rel", ""), ".3f"),
+          _number(r.get("angle_error_deg", ""), ".2f"),
+          _number(r.get("active_layer_error_mm", ""), ".2f"), r.get("healthy", ""),
+          r.get("within_tolerance", "")] for r in rows])
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--defaults", choices=sorted(DEFAULTS), default="current",
@@ -392,7 +414,12 @@ def main(argv: list[str] | None = None) -> int:
                              " or speed_error_session4.csv for --defaults session4)")
     parser.add_argument("--report-only", action="store_true",
                         help="tabulate what has run, run nothing")
+    parser.add_argument("--markdown", action="store_true",
+                        help="print the README's table of --output's CSV, run nothing")
     args = parser.parse_args(argv)
+    if args.markdown:
+        print(markdown(args.output or OUTPUTS[args.defaults][1]))
+        return 0
     args.workdir = args.workdir or OUTPUTS[args.defaults][0]
     args.output = args.output or OUTPUTS[args.defaults][1]
     unknown = [n for n in [*(args.only or []), args.reference] if n not in VARIANTS]

@@ -69,6 +69,11 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     assert float(cheap["wall_s_per_rev"]) > 0 and float(cheap["speed_up_vs_study"]) == 1.0
     assert broken["status"] in ("diverged", "failed") and broken["map_l1_rel"] == ""
     assert out.with_suffix(".png").stat().st_size > 0
+    # the README's table from the CSV: one row per variant, "-" where unmeasured
+    table = speed_error.markdown(out).splitlines()
+    assert len(table) == 2 + 3 and table[0].startswith("| variant | cells | wall s / rev |")
+    broken_row = next(line for line in table if line.startswith("| unknown scheme |"))
+    assert "| - |" in broken_row
     # run again: nothing is re-run, the table is the same
     before = (tmp_path / "work" / "fixed_dt_2e_3" / "postProcessing" / "run_status.json").read_text()
     speed_error.main(argv)
