@@ -36,7 +36,7 @@ import sys
 from pathlib import Path
 
 from cases.batch import NOT_STARTED, run_cases
-from cases.generate import generate, parse_overrides
+from cases.generate import generate, parse_overrides, read_scene
 from cases.scene import SceneError, load_scene, load_table
 from scene_progress import progress_table
 from study_figures import markdown as study_markdown
@@ -77,7 +77,8 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
     if todo:
         print(f"running {', '.join(c.name for c in todo)}, {jobs} at once;"
               f" progress in each case's log.drum-case", file=out, flush=True)
-        cpus = {case: load_scene(case.name).n_procs for case in todo}
+        # the ranks a case was generated with (its scene.json), not the table's now
+        cpus = {case: read_scene(case).n_procs for case in todo}
         errors = asyncio.run(run_cases(todo, jobs, cpus=cpus))
     for name, case in cases.items():
         if name in errors:
