@@ -7,8 +7,12 @@ kg/m3) with a few settings changed, run on the coarse mesh from the mixed
 bed at rest; at every written time from ``--from`` on it measures each
 phase's passive rotation (its speed along the drum's rotation over omega r,
 ``postprocess.bed.passive_rotation``: 1 for a bed turning with the drum),
-the gap between the two, the dynamic angle of repose and the active layer.
-The evidence behind the scenes' ``solid_hindrance_coefficient``.
+the gap between the two, the dynamic angle of repose and the active layer,
+and over the same window the mixing (:func:`segregation`: mean Lacey and
+radial indices, the small phase's depth below the surface against the
+large's). The evidence behind the scenes' ``solid_hindrance_coefficient``;
+run longer (``--sim-time 60 --from 30``), whether it also keeps the bed
+from segregating.
 
 Usage::
 
@@ -90,7 +94,31 @@ def measure_variant(name: str, case: Path, start: float) -> dict:
     row["active_layer_mm"] = float(np.nanmean(layers)) if angles else math.nan
     row["wall_s_per_rev"] = (status["wall_seconds_total"] / status["sim_seconds_total"]
                              * c.period if status.get("sim_seconds_total") else math.nan)
+    row.update(segregation(case, start))
     return row
+
+
+def segregation(case: Path, start: float) -> dict[str, float]:
+    """Mixing over the same window: mean Lacey and radial indices, mean depth gap.
+
+    The hindrance that makes the phases turn together may also keep them
+    from separating; ``depth_gap_mm`` is the small phase's mean depth below
+    the surface minus the large phase's (positive: the small grains lower).
+    """
+    from postprocess.mixing import mixing_report
+
+    mixing_report(case)
+    window = [r for r in read_table(case / "postProcessing" / "indices.csv")
+              if float(r["time"]) >= start - 1e-9]
+
+    def mean(values) -> float:
+        values = [v for v in values if math.isfinite(v)]
+        return float(np.mean(values)) if values else math.nan
+
+    return {"lacey_window": mean(float(r["lacey"]) for r in window),
+            "radial_window": mean(float(r["radial_segregation"]) for r in window),
+            "depth_gap_mm": mean(1e3 * (float(r["depth_small"]) - float(r["depth_large"]))
+                                 for r in window)}
 
 
 def case_rotation(case: Path) -> tuple[float, dict[str, float]]:
@@ -105,14 +133,24 @@ def case_rotation(case: Path) -> tuple[float, dict[str, float]]:
     return t, bed.rotation
 
 
+#: the segregation columns of a table measured since session 8, and their formats
+SEGREGATION_COLUMNS = {"lacey_window": ("Lacey (window)", ".3f"),
+                       "radial_window": ("radial (window)", "+.3f"),
+                       "depth_gap_mm": ("depth gap [mm]", "+.1f")}
+
+
 def markdown(table: Path) -> str:
-    """The README's table of a slip-study CSV."""
+    """The README's table of a slip-study CSV (the segregation columns where measured)."""
+    rows = read_table(table)
+    extra = [k for k in SEGREGATION_COLUMNS if rows and k in rows[0]]
     return markdown_table(
         ["variant", "small: passive rotation", "large: passive rotation", "gap", "angle [deg]",
-         "active layer [mm]"],
+         "active layer [mm]", *(SEGREGATION_COLUMNS[k][0] for k in extra)],
         [[r["variant"], f"{float(r['rotation_small']):.3f}", f"{float(r['rotation_large']):.3f}",
           f"{float(r['gap']):+.3f}", f"{float(r['angle_deg']):.1f}",
-          f"{float(r['active_layer_mm']):.1f}"] for r in read_table(table)])
+          f"{float(r['active_layer_mm']):.1f}",
+          *(format(float(r[k]), SEGREGATION_COLUMNS[k][1]) if r[k] else "-" for k in extra)]
+         for r in rows])
 
 
 def main(argv: list[str] | None = None) -> int:

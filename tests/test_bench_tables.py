@@ -35,6 +35,15 @@ def test_slip_markdown_gives_each_phase_s_rotation_and_the_gap(tmp_path, capsys)
     assert main(["--markdown", "-o", str(table)]) == 0
     assert capsys.readouterr().out.splitlines()[2] == (
         "| no hindrance | 0.946 | 0.729 | +0.217 | 21.2 | 13.0 |")
+    # a table with the segregation columns shows them
+    write_table(table, [{"variant": "C_hind 1e5 (table)", "rotation_small": 0.896,
+                         "rotation_large": 0.895, "gap": 0.001, "angle_deg": 21.9,
+                         "active_layer_mm": 12.0, "lacey_window": 0.9312,
+                         "radial_window": -0.0791, "depth_gap_mm": 3.07}])
+    assert main(["--markdown", "-o", str(table)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].endswith("| Lacey (window) | radial (window) | depth gap [mm] |")
+    assert lines[2].endswith("| 0.931 | -0.079 | +3.1 |")
 
 
 def test_the_slip_study_s_table_variant_is_the_scene_table_s_size_scene():

@@ -92,3 +92,15 @@ def test_cells_sampling_and_bad_options(bidisperse_case, capsys):
 def test_monodisperse_case_is_a_clear_error(coarse_case, capsys):
     assert drum_post(["indices", str(coarse_case)]) == 2
     assert "two granular phases" in capsys.readouterr().err
+
+
+def test_slip_study_s_segregation_window_means(bidisperse_case):
+    """scripts/slip_study.py's mixing over a window, on the synthetic segregating bed."""
+    from slip_study import segregation
+
+    late = segregation(bidisperse_case, 100.0)      # 100-120 s: mostly segregated
+    early = segregation(bidisperse_case, 0.0)
+    assert late["lacey_window"] < early["lacey_window"] <= 1.01
+    # (the whole record's mean holds the unsegregated start as well)
+    assert late["radial_window"] > early["radial_window"] > 0.0
+    assert math.isfinite(late["depth_gap_mm"])
