@@ -65,10 +65,16 @@ VARIANTS: dict[str, dict] = {
 }
 
 
+#: the table's values when this study was run (session 7) where they have
+#: changed since: the bidisperse scenes' step cap went from 5e-3 to 1e-2 s
+#: in session 8; pinned, so that the kept cases resume and stay comparable
+PINNED = {"max_delta_t": 5e-3}
+
+
 def variant_scene(name: str, cells: int, sim_time: float):
     """The scene of variant ``name``."""
     return load_scene(SCENE, cells=cells, end_time=sim_time, write_interval=2.0,
-                      stop_when_steady=False, **VARIANTS[name])
+                      stop_when_steady=False, **{**PINNED, **VARIANTS[name]})
 
 
 def measure_variant(name: str, case: Path, start: float) -> dict:

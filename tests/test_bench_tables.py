@@ -53,6 +53,8 @@ def test_the_slip_study_s_table_variant_is_the_scene_table_s_size_scene():
     scene = variant_scene("C_hind 1e5 (table)", 1400, 10.0)
     assert scene.solid_hindrance_coefficient == load_scene("size").solid_hindrance_coefficient
     assert variant_scene("no hindrance", 1400, 10.0).solid_hindrance_coefficient == 0.0
+    # the step it was measured with, whatever the table says now
+    assert scene.max_delta_t == 5e-3
 
 
 
