@@ -21,6 +21,7 @@ import asyncio
 import os
 import signal
 from pathlib import Path
+from typing import Callable
 
 from postprocess.io import live_driver_pid
 
@@ -29,7 +30,8 @@ NOT_STARTED = "not started: the batch was stopped"
 
 
 async def run_cases(cases: list[Path], max_parallel: int, *, cpus: dict[Path, int] | None = None,
-                    slurm: bool = False) -> dict[str, str]:
+                    slurm: bool = False,
+                    on_done: Callable[[Path, str | None], None] | None = None) -> dict[str, str]:
     """Run ``cases`` (folders with an ``Allrun``), ``max_parallel`` at once.
 
     Parameters
@@ -43,6 +45,12 @@ async def run_cases(cases: list[Path], max_parallel: int, *, cpus: dict[Path, in
     slurm
         Submit through :class:`~foamlib.AsyncSlurmFoamCase` (falling back
         to a local run where there is no SLURM).
+    on_done
+        Called once for every case with its error (None when it succeeded,
+        :data:`NOT_STARTED` when a stop kept it from starting) as soon as it
+        ends, so that a long batch keeps what each case gives (its
+        summary, say) before the others end; an error it raises is recorded
+        for that case and the batch goes on.
 
     Returns
     -------
@@ -76,6 +84,8 @@ async def run_cases(cases: list[Path], max_parallel: int, *, cpus: dict[Path, in
         async with slots:
             if stopping.is_set():
                 errors[case.name] = NOT_STARTED
+                if on_done is not None:
+                    on_done(case, NOT_STARTED)
                 return
             running.add(case)
             cls = AsyncSlurmFoamCase if slurm else AsyncFoamCase
@@ -86,6 +96,13 @@ async def run_cases(cases: list[Path], max_parallel: int, *, cpus: dict[Path, in
                 errors[case.name] = f"{type(err).__name__}: {err}"
             finally:
                 running.discard(case)
+            if on_done is not None:
+                try:
+                    on_done(case, errors.get(case.name))
+                except Exception as err:    # nor a failed summary
+                    after = f"after it: {type(err).__name__}: {err}"
+                    errors[case.name] = f"{errors[case.name]} ({after})" if case.name in errors \
+                        else after
 
     loop = asyncio.get_running_loop()
     signals = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)

@@ -73,20 +73,25 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
             print(f"{name}: finished before, not run again", file=out, flush=True)
         elif run:
             todo.append(case)
+    def summarise(case: Path, error: str | None = None) -> None:
+        if error is not None:
+            state = "" if error == NOT_STARTED else "stopped or failed: "
+            print(f"{case.name}: {state}{error}", file=out, flush=True)
+        if (case / "postProcessing" / "bed.csv").exists():
+            summarize(case, results / case.name)
+            print(f"{case.name}: summary in {results / case.name}", file=out, flush=True)
+
     errors: dict[str, str] = {}
     if todo:
         print(f"running {', '.join(c.name for c in todo)}, {jobs} at once;"
               f" progress in each case's log.drum-case", file=out, flush=True)
         # the ranks a case was generated with (its scene.json), not the table's now
         cpus = {case: read_scene(case).n_procs for case in todo}
-        errors = asyncio.run(run_cases(todo, jobs, cpus=cpus))
+        # each scene's summary as soon as it ends: a batch stopped later keeps it
+        errors = asyncio.run(run_cases(todo, jobs, cpus=cpus, on_done=summarise))
     for name, case in cases.items():
-        if name in errors:
-            state = "" if errors[name] == NOT_STARTED else "stopped or failed: "
-            print(f"{name}: {state}{errors[name]}", file=out, flush=True)
-        if (case / "postProcessing" / "bed.csv").exists():
-            summarize(case, results / name)
-            print(f"{name}: summary in {results / name}", file=out, flush=True)
+        if case not in todo:
+            summarise(case)
     rows = study_figures(cases_dir, results / "study")
     print(study_markdown(rows), file=out)
     print(progress_table(cases_dir, scenes), file=out, flush=True)
