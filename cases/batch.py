@@ -84,25 +84,23 @@ async def run_cases(cases: list[Path], max_parallel: int, *, cpus: dict[Path, in
         async with slots:
             if stopping.is_set():
                 errors[case.name] = NOT_STARTED
-                if on_done is not None:
-                    on_done(case, NOT_STARTED)
-                return
-            running.add(case)
-            cls = AsyncSlurmFoamCase if slurm else AsyncFoamCase
-            kwargs = {"fallback": True} if slurm else {}
-            try:
-                await cls(case).run(cpus=cpus.get(case, 1), log=False, **kwargs)
-            except Exception as err:    # a failed case must not stop the others
-                errors[case.name] = f"{type(err).__name__}: {err}"
-            finally:
-                running.discard(case)
-            if on_done is not None:
+            else:
+                running.add(case)
+                cls = AsyncSlurmFoamCase if slurm else AsyncFoamCase
+                kwargs = {"fallback": True} if slurm else {}
                 try:
-                    on_done(case, errors.get(case.name))
-                except Exception as err:    # nor a failed summary
-                    after = f"after it: {type(err).__name__}: {err}"
-                    errors[case.name] = f"{errors[case.name]} ({after})" if case.name in errors \
-                        else after
+                    await cls(case).run(cpus=cpus.get(case, 1), log=False, **kwargs)
+                except Exception as err:    # a failed case must not stop the others
+                    errors[case.name] = f"{type(err).__name__}: {err}"
+                finally:
+                    running.discard(case)
+        if on_done is not None:
+            try:
+                on_done(case, errors.get(case.name))
+            except Exception as err:    # nor a failed summary
+                after = f"after it: {type(err).__name__}: {err}"
+                errors[case.name] = (f"{errors[case.name]} ({after})" if case.name in errors
+                                     else after)
 
     loop = asyncio.get_running_loop()
     signals = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)

@@ -64,7 +64,7 @@ def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY
     from cases.storage import case_size_mb, thin_written_times
 
     from postprocess.io import CaseError
-    from postprocess.mixing import mixing_report
+    from postprocess.mixing import final_indices, mixing_report
 
     case = Path(case).resolve()
     scene = read_scene(case)
@@ -87,7 +87,7 @@ def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY
             except CaseError as err:
                 print(f"{case.name}: no mixing indices yet ({err})", file=out)
             else:
-                lacey = _last_lacey(case)
+                lacey = final_indices(case)["lacey"]
                 if thin:
                     done = thin_written_times(case, whole_every=period, recent=period)
                     if done.thinned:
@@ -115,10 +115,3 @@ def run_to_steady(case: Path, check_revolutions: float = 1.0, tol: float = LACEY
                       eta_end=ends)
         if rc != 0:
             return rc
-
-
-def _last_lacey(case: Path) -> float:
-    import csv
-
-    rows = list(csv.DictReader(open(case / "postProcessing" / "indices.csv")))
-    return float(rows[-1].get("lacey") or "nan") if rows else math.nan

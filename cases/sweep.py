@@ -203,9 +203,8 @@ def run_sweep(sweep: Sweep, slurm: bool = False, retry_failed: bool = False, out
     if out is not None:
         print(f"sweep {sweep.spec_path.name}: {len(sweep.cases)} cases, {len(todo)} to run,"
               f" {sweep.max_parallel} at once, in {sweep.output}", file=out, flush=True)
-    paths = [sweep.output / p.name for p in todo]
-    errors = (asyncio.run(run_cases(paths, sweep.max_parallel, slurm=slurm,
-                                    cpus={sweep.output / p.name: p.scene.n_procs for p in todo}))
+    cpus = {sweep.output / p.name: p.scene.n_procs for p in todo}
+    errors = (asyncio.run(run_cases(list(cpus), sweep.max_parallel, slurm=slurm, cpus=cpus))
               if todo else {})
     table = write_results(sweep, errors)
     write_comparison(sweep, out)

@@ -146,9 +146,22 @@ def mixing_report(case_path: Path, sampling: Sampling = Sampling(),
     return summary
 
 
-#: the final indices :func:`final_indices` reads back
-FINAL_KEYS = ("revolutions", "lacey", "poole", "radial_segregation", "depth_small", "depth_large",
-              "steady_state_time_s", "tau_s")
+#: the columns of ``indices.csv`` that :func:`final_indices` and
+#: :func:`window_means` read back
+INDEX_COLUMNS = ("revolutions", "lacey", "poole", "radial_segregation", "depth_small",
+                 "depth_large")
+#: the final indices :func:`final_indices` reads back: the last row's, then the summary's
+FINAL_KEYS = (*INDEX_COLUMNS, "steady_state_time_s", "tau_s")
+
+
+def _index_rows(case_path: Path) -> list[dict[str, float]]:
+    """The rows of a case's ``indices.csv`` as numbers (empty when not written)."""
+    path = Path(case_path) / "postProcessing" / "indices.csv"
+    if not path.exists():
+        return []
+    with open(path, newline="") as fh:
+        return [{k: float(r.get(k) or "nan") for k in ("time", *INDEX_COLUMNS)}
+                for r in csv.DictReader(fh)]
 
 
 def final_indices(case_path: Path) -> dict[str, float]:
@@ -165,17 +178,29 @@ def final_indices(case_path: Path) -> dict[str, float]:
     """
     pp = Path(case_path) / "postProcessing"
     values = dict.fromkeys(FINAL_KEYS, math.nan)
-    if (pp / "indices.csv").exists():
-        with open(pp / "indices.csv", newline="") as fh:
-            rows = list(csv.DictReader(fh))
-        if rows:
-            values.update({k: float(rows[-1].get(k) or "nan") for k in FINAL_KEYS[:6]})
+    rows = _index_rows(case_path)
+    if rows:
+        values.update({k: rows[-1][k] for k in INDEX_COLUMNS})
     if (pp / "indices_summary.json").exists():
         summary = json.loads((pp / "indices_summary.json").read_text())
         values["steady_state_time_s"] = float(summary["steady_state_time_s"]["lacey"])
         if summary["tau"]["fitted"]:
             values["tau_s"] = float(summary["tau"]["tau_s"])
     return values
+
+
+def window_means(case_path: Path, start: float) -> dict[str, float]:
+    """Each column of :data:`INDEX_COLUMNS` averaged over the written times from ``start``.
+
+    NaN values (an index that could not be computed at a time) are left out;
+    a column with none left, or a case without ``indices.csv``, is NaN.
+    """
+    window = [r for r in _index_rows(case_path) if r["time"] >= start - 1e-9]
+    means = {}
+    for k in INDEX_COLUMNS:
+        values = [r[k] for r in window if math.isfinite(r[k])]
+        means[k] = float(np.mean(values)) if values else math.nan
+    return means
 
 
 def summary_line(summary: dict) -> str:

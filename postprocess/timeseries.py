@@ -70,11 +70,8 @@ def steady_state_time(t: np.ndarray, value: np.ndarray, period: float,
     if average_over is not None:
         if average_over <= 0:
             raise ValueError(f"parameter 'average_over' must be positive, got {average_over}")
+        # NaN until the series spans average_over: the test below skips those
         value = running_mean(t, value, average_over)
-        first = np.flatnonzero(t >= t[0] + average_over * (1 - 1e-9)) if len(t) else []
-        if not len(first):
-            return math.nan
-        t, value = t[first[0]:], value[first[0]:]
     for k in range(len(t)):
         window = (t >= t[k]) & (t <= t[k] + period + 1e-9 * period)
         if t[-1] < t[k] + period * (1 - 1e-9):

@@ -73,6 +73,7 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
             print(f"{name}: finished before, not run again", file=out, flush=True)
         elif run:
             todo.append(case)
+
     def summarise(case: Path, error: str | None = None) -> None:
         if error is not None:
             state = "" if error == NOT_STARTED else "stopped or failed: "
@@ -89,7 +90,7 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
         cpus = {case: read_scene(case).n_procs for case in todo}
         # each scene's summary as soon as it ends: a batch stopped later keeps it
         errors = asyncio.run(run_cases(todo, jobs, cpus=cpus, on_done=summarise))
-    for name, case in cases.items():
+    for case in cases.values():
         if case not in todo:
             summarise(case)
     rows = study_figures(cases_dir, results / "study")

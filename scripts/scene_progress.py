@@ -17,14 +17,15 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import csv
 import json
+import math
 import sys
 from pathlib import Path
 
 from cases.scene import load_scene, load_table
 from cases.run import written_times
 from postprocess.io import CaseError
+from postprocess.mixing import final_indices
 from slip_study import case_rotation
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -42,12 +43,9 @@ def progress_row(scene: str, case: Path) -> str:
     wall = (f"{status['wall_seconds_total'] / status['sim_seconds_total'] * period:.0f}"
             if status.get("sim_seconds_total") else "-")
     state = status.get("stopped_because") or status["status"]
-    lacey = "-"
-    indices = case / "postProcessing" / "indices.csv"
-    if indices.exists():
-        rows = list(csv.DictReader(open(indices)))
-        if rows:
-            lacey = f"{float(rows[-1]['lacey']):.3f} at {float(rows[-1]['revolutions']):.2f} rev"
+    final = final_indices(case)
+    lacey = (f"{final['lacey']:.3f} at {final['revolutions']:.2f} rev"
+             if math.isfinite(final["lacey"]) else "-")
     try:
         t, rotation = case_rotation(case)
         turning = ", ".join(f"{p} {v:.3f}" for p, v in rotation.items()) + f" (t = {t:g} s)"

@@ -111,20 +111,12 @@ def segregation(case: Path, start: float) -> dict[str, float]:
     from separating; ``depth_gap_mm`` is the small phase's mean depth below
     the surface minus the large phase's (positive: the small grains lower).
     """
-    from postprocess.mixing import mixing_report
+    from postprocess.mixing import mixing_report, window_means
 
     mixing_report(case)
-    window = [r for r in read_table(case / "postProcessing" / "indices.csv")
-              if float(r["time"]) >= start - 1e-9]
-
-    def mean(values) -> float:
-        values = [v for v in values if math.isfinite(v)]
-        return float(np.mean(values)) if values else math.nan
-
-    return {"lacey_window": mean(float(r["lacey"]) for r in window),
-            "radial_window": mean(float(r["radial_segregation"]) for r in window),
-            "depth_gap_mm": mean(1e3 * (float(r["depth_small"]) - float(r["depth_large"]))
-                                 for r in window)}
+    means = window_means(case, start)
+    return {"lacey_window": means["lacey"], "radial_window": means["radial_segregation"],
+            "depth_gap_mm": 1e3 * (means["depth_small"] - means["depth_large"])}
 
 
 def case_rotation(case: Path) -> tuple[float, dict[str, float]]:

@@ -168,7 +168,7 @@ def measure(case: Path, window_start: float) -> dict:
     """Costs, health and the compared quantities of one run variant."""
     from postprocess.bed import BedSampler
     from postprocess.io import DrumCase
-    from postprocess.mixing import mixing_report
+    from postprocess.mixing import mixing_report, window_means
     from postprocess.report import measure as bed_measure
 
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
@@ -197,9 +197,7 @@ def measure(case: Path, window_start: float) -> dict:
     row.update({
         "horizon_s": float(last["time"]), "window": window,
         "lacey": float(last["lacey"]),
-        "lacey_window": float(np.mean([float(r["lacey"]) for r in indices
-                                       if float(r["time"]) >= window_start - 1e-9]))
-        if window else math.nan,
+        "lacey_window": window_means(case, window_start)["lacey"],
         "centroid_small_mm": [1e3 * float(last["x_small"]), 1e3 * float(last["y_small"])],
         "angle_deg": float(np.nanmean(angles)) if n_angles else math.nan,
         "angle_se_deg": float(np.nanstd(angles) / math.sqrt(n_angles)) if n_angles > 1

@@ -122,13 +122,15 @@ def _drawable(case_dir: Path) -> DrumCase | None:
 def study_figures(cases_dir: Path, out: Path) -> list[dict]:
     """Write the figures and the table; return the table's rows."""
     out.mkdir(parents=True, exist_ok=True)
+    # each case opened once: its mesh serves its figure and the combined one
+    drawable = {s: _drawable(cases_dir / s) for scenes in FIGURES.values() for s in scenes}
     for figure, scenes in FIGURES.items():
-        cases = [c for c in (_drawable(cases_dir / s) for s in scenes) if c]
+        cases = [drawable[s] for s in scenes if drawable[s]]
         if cases:
             print(montage(cases, out / figure, label_keys=["fill"] if len(scenes) > 1 else []))
         else:
             print(f"{figure}: none of {', '.join(scenes)} has run")
-    ran = [c for c in (_drawable(cases_dir / s) for f in FIGURES.values() for s in f) if c]
+    ran = [c for c in drawable.values() if c]
     if ran:
         print(montage(ran, out / ALL_FIGURES, label_keys=["name", "fill"], by_position=True))
     rows = [{"scene": s, "study": STUDY[s], **_ours(cases_dir / s)} for s in STUDY]
