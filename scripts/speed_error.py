@@ -39,10 +39,18 @@ front is drawn through healthy variants only. Writes the table (CSV), after ever
 variant, and the speed-against-error plot (PNG, Pareto front marked).
 Cases live in ``--workdir`` and resume when the script is run again.
 
+What a new checkout lacks (``run/`` is not kept) is not lost: a variant
+not measured in ``--workdir`` keeps its row of the existing table, and the
+reference, once measured, is archived beside the table
+(``<stem>_reference/``: its measures and its compared maps, about 0.3 MB),
+so that a variant run later is measured against the same reference run
+without rerunning it (``--rerun-reference`` does).
+
 Usage::
 
     python scripts/speed_error.py [--defaults current|session4] [--workdir DIR]
         [--jobs 2] [--only NAME ...] [--horizon 10] [-o docs/results/speed_error.csv]
+        [--archive DIR] [--rerun-reference]
 """
 
 from __future__ import annotations
@@ -56,14 +64,16 @@ import multiprocessing
 import os
 import signal
 import sys
+from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
 from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import SESSION4_DEFAULTS, SESSION5_DEFAULTS, case_folder, prepare_case
-from postprocess.tables import write_table
+from postprocess.tables import read_table, write_table
 from stability import check, healthy
 
 SCENE = "size"
@@ -214,22 +224,81 @@ def measure(case: Path, window_start: float) -> dict:
 
 @functools.lru_cache(maxsize=8)
 def _fields(case_path: str, times: float | tuple[float, ...]) -> dict:
-    """The compared fields of a case (cached: the reference's serve every variant)."""
+    """The compared fields of a case, at a time or averaged over several (cached)."""
     from postprocess.compare import phase_fields
     from postprocess.io import DrumCase
 
     return phase_fields(DrumCase(case_path), list(times) if isinstance(times, tuple) else times)
 
 
-def map_error(case, ref, times, ref_times) -> float:
-    """Largest relative L1 of a solid's alpha map against the reference's."""
+@dataclass
+class Reference:
+    """What a variant's errors need of the reference run.
+
+    Built from the reference's case (:meth:`from_case`) or from its archive
+    (:meth:`load`): the archive keeps the reference's measures, mesh and
+    compared fields (window mean and horizon), so that a variant measured
+    later, in a work folder without the reference's case, is compared with
+    the same reference run rather than a rerun of it. It quacks like a
+    :class:`postprocess.io.DrumCase` for :func:`postprocess.compare.compare_fields`.
+    """
+
+    measured: dict
+    path: Path
+    mesh: SimpleNamespace
+    scene: dict
+    window_start: float
+    window_fields: dict[str, np.ndarray]
+    horizon_fields: dict[str, np.ndarray]
+    snapshot_noise: float
+
+    @classmethod
+    def from_case(cls, case: Path, measured: dict, window_start: float,
+                  lag: float = 1.0) -> "Reference":
+        from postprocess.io import DrumCase
+
+        c = DrumCase(case)
+        window, horizon = measured["window"], measured["horizon_s"]
+        earlier = [t for t in window if t < horizon]
+        noise = math.nan
+        if earlier:         # its map L1 between the horizon and ``lag`` s before
+            before = min(earlier, key=lambda t: abs(t - (horizon - lag)))
+            noise = _map_l1(c, c, _fields(str(case), horizon), _fields(str(case), before))
+        return cls(measured, Path(case),
+                   SimpleNamespace(n_cells=c.mesh.n_cells, centres=c.mesh.centres,
+                                   areas=c.mesh.areas),
+                   {"drum_diameter": c.scene["drum_diameter"]}, window_start,
+                   _fields(str(case), tuple(window)), _fields(str(case), horizon), noise)
+
+    def save(self, folder: Path) -> Path:
+        """Write the archive: ``reference.json`` and ``fields.npz`` in ``folder``."""
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / "reference.json").write_text(json.dumps(
+            {"measured": self.measured, "case": self.path.name, "scene": self.scene,
+             "window_start": self.window_start, "snapshot_noise": self.snapshot_noise}, indent=1) + "\n")
+        np.savez_compressed(folder / "fields.npz", centres=self.mesh.centres,
+                            areas=self.mesh.areas,
+                            **{f"window/{k}": v for k, v in self.window_fields.items()},
+                            **{f"horizon/{k}": v for k, v in self.horizon_fields.items()})
+        return folder
+
+    @classmethod
+    def load(cls, folder: Path) -> "Reference":
+        record = json.loads((folder / "reference.json").read_text())
+        with np.load(folder / "fields.npz") as data:
+            arrays = {k: data[k] for k in data.files}
+        part = {kind: {k.split("/", 1)[1]: v for k, v in arrays.items()
+                       if k.startswith(kind + "/")} for kind in ("window", "horizon")}
+        return cls(record["measured"], folder / record["case"],
+                   SimpleNamespace(n_cells=len(arrays["areas"]), centres=arrays["centres"],
+                                   areas=arrays["areas"]),
+                   record["scene"], record["window_start"], part["window"], part["horizon"], record["snapshot_noise"])
+
+
+def _map_l1(case, ref, fa: dict, fb: dict) -> float:
+    """Largest relative L1 of a solid's alpha map (``fa``) against the reference's (``fb``)."""
     from postprocess.compare import compare_fields
 
-    def key(t):
-        return tuple(t) if isinstance(t, list) else t
-
-    fa = _fields(str(case.path), key(times))
-    fb = _fields(str(ref.path), key(ref_times))
     worst = 0.0
     for d in compare_fields(case, ref, fa, fb):
         if d.field.startswith("alpha."):
@@ -238,44 +307,37 @@ def map_error(case, ref, times, ref_times) -> float:
     return worst
 
 
-def errors(case: Path, row: dict, ref_case: Path, ref: dict) -> dict:
-    """The errors of a measured variant against the measured reference."""
+def _same_times(a: list[float], b: list[float]) -> bool:
+    return len(a) == len(b) and all(abs(x - y) < 1e-6 for x, y in zip(sorted(a), sorted(b)))
+
+
+def errors(case: Path, row: dict, ref: Reference) -> dict:
+    """The errors of a measured variant against the reference."""
     from postprocess.io import DrumCase
 
-    c, r = DrumCase(case), DrumCase(ref_case)
-    if abs(row["horizon_s"] - ref["horizon_s"]) > 1e-6:
+    m = ref.measured
+    if abs(row["horizon_s"] - m["horizon_s"]) > 1e-6:
         return dict.fromkeys(ERROR_KEYS, math.nan)
-    shared = [t for t in row["window"] if any(abs(t - s) < 1e-6 for s in ref["window"])]
+    c = DrumCase(case)
     return {
-        "lacey_error": abs(row["lacey"] - ref["lacey"]),
-        "lacey_window_error": abs(row["lacey_window"] - ref["lacey_window"]),
-        "centroid_error_mm": math.dist(row["centroid_small_mm"], ref["centroid_small_mm"]),
-        # NaN with no shared time in the window (a horizon before its start)
-        "map_l1_rel": map_error(c, r, shared, shared) if shared else math.nan,
-        "snapshot_map_l1_rel": map_error(c, r, row["horizon_s"], ref["horizon_s"]),
-        "angle_error_deg": abs(row["angle_deg"] - ref["angle_deg"]),
-        "active_layer_error_mm": abs(row["active_layer_mm"] - ref["active_layer_mm"]),
+        "lacey_error": abs(row["lacey"] - m["lacey"]),
+        "lacey_window_error": abs(row["lacey_window"] - m["lacey_window"]),
+        "centroid_error_mm": math.dist(row["centroid_small_mm"], m["centroid_small_mm"]),
+        # NaN unless the variant wrote the reference's window (a horizon
+        # before the window's start, or other write times)
+        "map_l1_rel": _map_l1(c, ref, _fields(str(case), tuple(row["window"])),
+                              ref.window_fields)
+        if row["window"] and _same_times(row["window"], m["window"]) else math.nan,
+        "snapshot_map_l1_rel": _map_l1(c, ref, _fields(str(case), row["horizon_s"]),
+                                       ref.horizon_fields),
+        "angle_error_deg": abs(row["angle_deg"] - m["angle_deg"]),
+        "active_layer_error_mm": abs(row["active_layer_mm"] - m["active_layer_mm"]),
     }
 
 
 ERROR_KEYS = ("lacey_error", "lacey_window_error", "centroid_error_mm", "map_l1_rel",
               "snapshot_map_l1_rel",
               "angle_error_deg", "active_layer_error_mm")
-
-
-def snapshot_noise(ref_case: Path, ref: dict, lag: float = 1.0) -> float:
-    """The reference's map L1 between its horizon and ``lag`` seconds before.
-
-    NaN when the measuring window holds no earlier time (a horizon shorter
-    than the window's start).
-    """
-    from postprocess.io import DrumCase
-
-    if not [t for t in ref["window"] if t < ref["horizon_s"]]:
-        return math.nan
-    r = DrumCase(ref_case)
-    earlier = min(ref["window"], key=lambda t: abs(t - (ref["horizon_s"] - lag)))
-    return map_error(r, r, ref["horizon_s"], earlier)
 
 
 # ----------------------------------------------------------------- table and plot
@@ -332,9 +394,34 @@ def plot(rows: list[dict], path: Path, reference: str = REFERENCE) -> Path:
     return path
 
 
+def _typed(row: dict[str, str]) -> dict:
+    """A row read back from the CSV with its numbers and flags typed, its blanks left out."""
+    out: dict = {}
+    for key, text in row.items():
+        if text in ("True", "False"):
+            out[key] = text == "True"
+        elif text != "":
+            for kind in (int, float, str):
+                try:
+                    out[key] = kind(text)
+                    break
+                except ValueError:
+                    pass
+    return out
+
+
 def table(names: list[str], cases: dict[str, Path], window_start: float,
-          reference: str = REFERENCE) -> list[dict]:
-    """One row per finished variant (measures cached in each case)."""
+          reference: str = REFERENCE, archive: Path | None = None,
+          previous: Path | None = None) -> list[dict]:
+    """One row per variant, in ``VARIANTS``' order (measures cached in each case).
+
+    A variant measured in ``cases`` gets a fresh row; one that is not (not
+    run here, or still running) keeps its row of the ``previous`` table, so
+    that a study resumed in a new work folder loses nothing it measured
+    before. The errors are against the reference measured in ``cases``,
+    whose archive is then (re)written to ``archive``, or else against the
+    reference archived there.
+    """
     measured = {}
     for name in names:
         case = cases[name]
@@ -352,19 +439,37 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
                      "wall_s_per_rev": math.nan, "version": MEASURE_VERSION}
             cache.write_text(json.dumps(m, indent=1) + "\n")
         measured[name] = json.loads(cache.read_text())
-    ref = measured.get(reference)
-    study = measured.get(STUDY)
+    ref = None
+    live = measured.get(reference)
+    if live is not None and live["status"] == "finished" and "error" not in live:
+        ref = Reference.from_case(cases[reference], live, window_start)
+        if archive is not None:
+            ref.save(archive)
+    elif archive is not None and (archive / "reference.json").exists():
+        ref = Reference.load(archive)
+        if abs(ref.window_start - window_start) > 1e-9:
+            raise ValueError(f"--window-start {window_start} differs from the archived"
+                             f" reference's ({ref.window_start}, {archive}): rerun the"
+                             " reference or use its window")
+    earlier = {r["variant"]: _typed(r) for r in read_table(previous)} \
+        if previous and previous.exists() else {}
+    study_cost = (measured[STUDY]["wall_s_per_rev"] if STUDY in measured
+                  else earlier[STUDY]["wall_s_per_rev"] if STUDY in earlier else None)
     rows = []
-    for name, m in measured.items():
+    for name in VARIANTS:
+        if name not in measured:
+            if name in earlier:
+                rows.append(earlier[name])
+            continue
+        m = measured[name]
         row = {"variant": name, "reference": reference, "overrides": json.dumps(VARIANTS[name]),
                **{k: v for k, v in m.items() if k not in ("window", "centroid_small_mm")}}
-        if (ref is not None and m["status"] == "finished" and ref["status"] == "finished"
-                and "error" not in m and "error" not in ref):
-            row.update(errors(cases[name], m, cases[reference], ref))
+        if ref is not None and m["status"] == "finished" and "error" not in m:
+            row.update(errors(cases[name], m, ref))
             row["within_tolerance"] = (row["healthy"] and row["lacey_window_error"] <= LACEY_TOL
                                        and row["map_l1_rel"] <= MAP_TOL)
-        if study is not None and "error" not in m:
-            row["speed_up_vs_study"] = study["wall_s_per_rev"] / m["wall_s_per_rev"]
+        if study_cost is not None and "error" not in m:
+            row["speed_up_vs_study"] = study_cost / m["wall_s_per_rev"]
         rows.append(row)
     return rows
 
@@ -375,7 +480,7 @@ def _number(text: str, fmt: str) -> str:
 
 def markdown(table: Path) -> str:
     """The README's table of a study's CSV: costs, errors, health, verdict."""
-    from postprocess.tables import markdown_table, read_table
+    from postprocess.tables import markdown_table
 
     rows = read_table(table)
     return markdown_table(
@@ -399,7 +504,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="where the cases live (default: run/speed_error_current, or"
                              " run/speed_error for --defaults session4)")
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--only", nargs="*", help="variant names (the reference is always run)")
+    parser.add_argument("--only", nargs="*",
+                        help="variant names (and the reference, unless it is archived)")
     parser.add_argument("--reference", default=REFERENCE,
                         help="the variant the errors are measured against (default: %(default)s;"
                              " another, finer-run variant while that one is not finished)")
@@ -410,6 +516,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("-o", "--output", type=Path,
                         help="the CSV; the plot beside it (default: docs/results/speed_error.csv,"
                              " or speed_error_session4.csv for --defaults session4)")
+    parser.add_argument("--archive", type=Path,
+                        help="the reference's archive: its measures and compared fields, written"
+                             " when it is measured and used when its case is not in --workdir"
+                             " (default: beside --output, <stem>_reference/)")
+    parser.add_argument("--rerun-reference", action="store_true",
+                        help="run the reference even though it is archived")
     parser.add_argument("--report-only", action="store_true",
                         help="tabulate what has run, run nothing")
     parser.add_argument("--markdown", action="store_true",
@@ -420,15 +532,26 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     args.workdir = args.workdir or OUTPUTS[args.defaults][0]
     args.output = args.output or OUTPUTS[args.defaults][1]
+    args.archive = args.archive or args.output.with_name(args.output.stem + "_reference")
     unknown = [n for n in [*(args.only or []), args.reference] if n not in VARIANTS]
     if unknown:
         parser.error(f"unknown variant {unknown[0]!r}; known: {', '.join(VARIANTS)}")
     names = [n for n in VARIANTS if not args.only or n in args.only or n == args.reference]
     args.workdir.mkdir(parents=True, exist_ok=True)
     cases = {n: case_folder(args.workdir, n) for n in names}
+    archived = ((args.archive / "reference.json").exists() and not args.rerun_reference
+                and not (cases[args.reference] / "postProcessing" / "run_status.json").exists())
+    if archived:
+        print(f"reference: {args.archive} (run {args.reference!r} again with"
+              " --rerun-reference)", flush=True)
+    to_run = [n for n in names if not (archived and n == args.reference)]
 
     def report() -> None:
-        rows = table(names, cases, args.window_start, args.reference)
+        try:
+            rows = table(names, cases, args.window_start, args.reference, args.archive,
+                         args.output)
+        except ValueError as err:
+            sys.exit(f"speed_error: {err}")
         if not rows:
             return
         write_table(args.output, rows)
@@ -439,20 +562,18 @@ def main(argv: list[str] | None = None) -> int:
         for r in rows:
             print(" | ".join(f"{r.get(k, ''):.3g}" if isinstance(r.get(k), float)
                              else str(r.get(k, "")) for k in keys), flush=True)
-        ref = next((r for r in rows if r["variant"] == args.reference), None)
-        if ref is not None and ref["status"] == "finished":
-            ref_m = json.loads((cases[args.reference] / "postProcessing" / "speed_error.json")
-                               .read_text())
+        if (args.archive / "reference.json").exists():
+            ref = Reference.load(args.archive)
             print(f"reference snapshot noise (map L1 of its horizon against 1 s earlier):"
-                  f" {snapshot_noise(cases[args.reference], ref_m):.3f};"
-                  f" its window-mean angle {ref_m['angle_deg']:.1f} +- {ref_m['angle_se_deg']:.1f}"
+                  f" {ref.snapshot_noise:.3f}; its window-mean angle"
+                  f" {ref.measured['angle_deg']:.1f} +- {ref.measured['angle_se_deg']:.1f}"
                   " deg (standard error)")
 
     if args.report_only:
         report()
         return 0
     meshed: dict[int, Path] = {}
-    for name in names:      # mesh and initialise here, run in the pool
+    for name in to_run:     # mesh and initialise here, run in the pool
         scene = variant_scene(name, args.horizon, args.write_interval, args.defaults)
         prepare_case(scene, cases[name], meshed.get(scene.cells))
         meshed.setdefault(scene.cells, cases[name])
@@ -474,7 +595,7 @@ def main(argv: list[str] | None = None) -> int:
         with multiprocessing.Pool(args.jobs, initializer=_worker_init, initargs=(stop,),
                                   maxtasksperchild=1) as pool:
             for name, rc in pool.imap_unordered(
-                    _run, [(n, str(cases[n]), args.horizon) for n in names]):
+                    _run, [(n, str(cases[n]), args.horizon) for n in to_run]):
                 if rc is None:
                     continue
                 state = "finished" if rc == 0 else ("interrupted" if stop.is_set() else "FAILED")

@@ -79,6 +79,25 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     speed_error.main(argv)
     after = (tmp_path / "work" / "fixed_dt_2e_3" / "postProcessing" / "run_status.json").read_text()
     assert before == after
+    rows = {r["variant"]: r for r in csv.DictReader(open(out))}   # the failed one ran again
+    # a new work folder (as in a new session, whose checkout has no run/):
+    # the reference is not rerun but read from its archive beside the table,
+    # the variant rerun there gets the same errors, the others keep their rows
+    archive = tmp_path / "table_reference"
+    assert (archive / "reference.json").exists() and (archive / "fields.npz").exists()
+    again = ["--workdir", str(tmp_path / "work2"), *argv[2:], "--only", "fixed dt 2e-3"]
+    speed_error.main(again)
+    assert not (tmp_path / "work2" / "reference__maxCo_0_1").exists()
+    rows2 = {r["variant"]: r for r in csv.DictReader(open(out))}
+    assert list(rows2) == list(rows)
+    assert rows2["unknown scheme"] == rows["unknown scheme"]
+    assert rows2[speed_error.REFERENCE] == rows[speed_error.REFERENCE]
+    for key in ("lacey_window_error", "map_l1_rel", "snapshot_map_l1_rel", "angle_error_deg"):
+        assert float(rows2["fixed dt 2e-3"][key]) == pytest.approx(float(cheap[key]), abs=1e-12)
+    assert rows2["fixed dt 2e-3"]["within_tolerance"] == cheap["within_tolerance"]
+    # the archive holds one measuring window: another is refused, by name
+    with pytest.raises(SystemExit, match="--window-start 0.04 differs"):
+        speed_error.main([*again, "--window-start", "0.04", "--report-only"])
 
 
 STOPPED_STUDY = """
