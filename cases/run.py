@@ -525,6 +525,13 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
             try:
                 for line in proc.stdout:
                     log.write(line)
+                    # the solver writes at the end of the step it is in:
+                    # that step's time is the one written
+                    m = _TIME.match(line)
+                    if m:
+                        status.sim_time = float(m.group(1))
+                        status.steps += 1
+                        status.steps_total += 1
                 proc.wait(timeout=120)
             except (subprocess.TimeoutExpired, OSError, ValueError):
                 os.killpg(proc.pid, signal.SIGTERM)

@@ -118,6 +118,30 @@ def read_plane_mesh(case: Path, patch: str = "back") -> PlaneMesh:
                      wall_points=wall_points)
 
 
+def rows_not_on_disk(table: Path, on_disk: list[float]) -> list[dict[str, str]]:
+    """Rows of a per-time CSV whose times are earlier than the newest on disk but not on it.
+
+    A case restored from its restart archive (:mod:`cases.restart`) holds
+    only its first and newest times; the rows its reports measured before
+    are kept from their CSV rather than lost. A time still on disk is
+    measured again; a row later than the newest time (a run started over)
+    is dropped.
+    """
+    table = Path(table)
+    if not table.exists() or not on_disk:
+        return []
+    import csv
+
+    with open(table, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    newest = max(on_disk)
+
+    def on(t: float) -> bool:    # the CSVs round times to 8-10 significant digits
+        return any(abs(t - d) <= 1e-6 * max(1.0, abs(d)) for d in on_disk)
+
+    return [r for r in rows if not on(float(r["time"])) and float(r["time"]) < newest]
+
+
 def live_driver_pid(case: Path | str) -> int | None:
     """The process of a live ``drum-case run`` of a case, else None.
 

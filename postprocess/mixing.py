@@ -25,7 +25,7 @@ import numpy as np
 
 from postprocess.bed import BedError, BedSampler
 from postprocess.indices import BED_THRESHOLD, WINDOW, MixingError, WindowMap, bed_samples, mixing_indices
-from postprocess.io import CaseError, DrumCase
+from postprocess.io import CaseError, DrumCase, rows_not_on_disk
 from postprocess.maps import time_series_plot
 from postprocess.segregation import phase_centroid, radial_segregation
 from postprocess.timeseries import fit_relaxation, steady_state_time
@@ -46,6 +46,14 @@ class Sampling:
         return (f"samples: {where}, kept where the total solids fraction exceeds"
                 f" {self.threshold:g}, weighted by solids volume; particles per sample"
                 " counted in a cube of the sample's edge (2-D case: no depth of its own)")
+
+
+def _number(text: str) -> float | str:
+    """A CSV value as a number where it is one (an error message stays text)."""
+    try:
+        return float(text)
+    except ValueError:
+        return text
 
 
 def small_and_large(case: DrumCase, phases: tuple[str, str] | None = None
@@ -86,6 +94,9 @@ def mixing_report(case_path: Path, sampling: Sampling = Sampling(),
     mesh = case.mesh
     windows = WindowMap.build(mesh.polygons, sampling.window) if sampling.window else None
     sampler = BedSampler(mesh.centres, case.scene["drum_diameter"] / 2)
+    pp = case.path / "postProcessing"
+    kept = [{k: _number(v) for k, v in r.items() if v != ""}
+            for r in rows_not_on_disk(pp / "indices.csv", times)]
     rows: list[dict] = []
     for k, t in enumerate(times):
         aa, ab = (case.field(f"alpha.{p['name']}", t) for p in (a, b))
@@ -114,7 +125,7 @@ def mixing_report(case_path: Path, sampling: Sampling = Sampling(),
             print(f"  [{bar:<20s}] {k + 1}/{len(times)} t = {t:8.3f} s rev {t / case.period:5.2f}"
                   f"  Lacey {row.get('lacey', math.nan):6.3f}  Poole {row.get('poole', math.nan):6.3f}"
                   f"  radial {row['radial_segregation']:+.3f}", file=out, flush=True)
-    pp = case.path / "postProcessing"
+    rows = sorted(kept + rows, key=lambda r: r["time"])
     pp.mkdir(exist_ok=True)
     keys = sorted({key for r in rows for key in r}, key=lambda s: (s not in ("time", "revolutions"), s))
     with open(pp / "indices.csv", "w", newline="") as fh:

@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from postprocess.bed import SURFACE_THRESHOLD, BedError, BedSampler, passive_rotation, solids_mass
-from postprocess.io import CaseError, DrumCase
+from postprocess.io import CaseError, DrumCase, rows_not_on_disk
 from postprocess.maps import select_times, time_series_plot, volume_fraction_map
 
 FREEBOARD = 0.01
@@ -131,9 +131,11 @@ def write_csv(path: Path, rows: list[BedRow]) -> Path:
                       "solids_bed_mean", "dilute_solids_share", "dilute_solids_speed",
                       "freeboard_solids", *[f"passive_rotation_{p}" for p in phases]])
         for r in rows:
-            out.writerow([f"{r.time:.6g}", f"{r.revolutions:.5f}", f"{r.angle_deg:.3f}",
+            out.writerow([f"{r.time:.10g}", f"{r.revolutions:.5f}", f"{r.angle_deg:.3f}",
                           f"{r.surface_rms_mm:.3f}", f"{r.active_layer_mm:.2f}",
-                          *[f"{r.masses[p]:.9g}" for p in phases],
+                          # full precision: the drift of a restored case
+                          # is recomputed from them
+                          *[f"{r.masses[p]:.17g}" for p in phases],
                           *[f"{(r.masses[p] - m0[p]) / m0[p]:.3e}" for p in phases],
                           f"{r.max_solids:.5f}", f"{r.air_max:.4g}", f"{r.air_freeboard_max:.4g}",
                           f"{r.air_bed_mean:.4g}", f"{r.solids_bed_mean:.4g}",
@@ -141,6 +143,16 @@ def write_csv(path: Path, rows: list[BedRow]) -> Path:
                           f"{r.freeboard_solids:.3e}",
                           *[f"{r.rotation[p]:.4f}" for p in phases]])
     return path
+
+
+def row_from_csv(record: dict[str, str]) -> BedRow:
+    """A row of ``bed.csv`` as written by :func:`write_csv` (the drift is recomputed)."""
+    phases = [k[len("mass_"):] for k in record if k.startswith("mass_")
+              and not k.startswith("mass_drift_")]
+    scalars = {f: float(record[f]) for f in BedRow.__dataclass_fields__
+               if f not in ("masses", "rotation")}
+    return BedRow(**scalars, masses={p: float(record[f"mass_{p}"]) for p in phases},
+                  rotation={p: float(record[f"passive_rotation_{p}"]) for p in phases})
 
 
 def report(case_path: Path, map_every: float = 0.5, maps: bool = True,
@@ -157,8 +169,10 @@ def report(case_path: Path, map_every: float = 0.5, maps: bool = True,
         raise BedError(f"{case.path}: no complete written time to post-process")
     sampler = BedSampler(case.mesh.centres, case.scene["drum_diameter"] / 2)
     map_times = set(select_times(times, case.period, map_every)) if maps else set()
-    rows = []
     pp = case.path / "postProcessing"
+    # the times a restored case no longer holds (cases.restart)
+    kept = [row_from_csv(r) for r in rows_not_on_disk(pp / "bed.csv", times)]
+    rows = []
     for i, t in enumerate(times):
         row, (alphas, surface) = measure(case, sampler, t)
         rows.append(row)
@@ -178,6 +192,7 @@ def report(case_path: Path, map_every: float = 0.5, maps: bool = True,
             volume_fraction_map(pp / "maps" / f"alpha_{t:09.3f}.png", case.mesh, fields,
                                 float(case.scene["alpha_max"]), case.scene["drum_diameter"] / 2,
                                 t, case.period, scene=case.scene["name"], surface=line)
+    rows = sorted(kept + rows, key=lambda r: r.time)
     write_csv(pp / "bed.csv", rows)
     x = np.array([r.revolutions for r in rows])
     m0 = rows[0].masses

@@ -10,6 +10,14 @@ A scene whose run has finished is not run again. A stop signal (Ctrl-C,
 SIGTERM, the end of a session) makes the running scenes write the time they
 have reached; running the script again resumes them.
 
+A scene stopped before its end is packed into ``RESULTS/<scene>/restart.tar.xz``
+(:mod:`cases.restart`: its newest time, its reports' tables, about 1.2 MB):
+committed, it lets the next checkout, which has no ``cases/<scene>/``,
+resume the run where it stopped instead of starting over. The archive is
+restored when the case is missing and was packed from the scene the table
+gives now (else that scene is refused, by name of the changed parameters);
+it is removed once the scene finishes.
+
 Afterwards, for every scene that has run (finished or not):
 
 - ``RESULTS/<scene>/``: ``scripts/summarize_run.py``'s summary (final map,
@@ -37,6 +45,7 @@ from pathlib import Path
 
 from cases.batch import NOT_STARTED, run_cases
 from cases.generate import generate, parse_overrides, read_scene
+from cases.restart import RestartError, pack, restore
 from cases.scene import SceneError, load_scene, load_table
 from scene_progress import progress_table
 from study_figures import markdown as study_markdown
@@ -44,6 +53,35 @@ from study_figures import study_figures
 from summarize_run import summarize
 
 ROOT = Path(__file__).resolve().parent.parent
+#: a scene's restart archive, in its results folder (cases.restart)
+RESTART = "restart.tar.xz"
+
+
+def _status(case: Path) -> str | None:
+    path = case / "postProcessing" / "run_status.json"
+    return json.loads(path.read_text()).get("status") if path.exists() else None
+
+
+def restore_checked(archive: Path, case: Path, scene) -> float:
+    """Restore a scene's restart archive into ``case`` if it was made from ``scene``.
+
+    The archived ``scene.json`` must equal what the table generates now:
+    resuming a run under changed parameters would mix two scenes.
+    """
+    import tarfile
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        fresh = generate(scene, Path(tmp) / "case")
+        now = json.loads((fresh / "scene.json").read_text())
+    with tarfile.open(archive, "r:xz") as tar:
+        then = json.load(tar.extractfile("scene.json"))
+    changed = sorted(k for k in {*now, *then} if now.get(k) != then.get(k))
+    if changed:
+        raise SceneError(f"{archive} was packed from another scene {scene.name!r}: parameter"
+                         f"{'s' if len(changed) > 1 else ''} {', '.join(map(repr, changed))}"
+                         " changed since; delete the archive to start the scene over")
+    return restore(archive, case)
 
 
 def finished(case: Path) -> bool:
@@ -65,10 +103,23 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
     """
     cases = {name: cases_dir / name for name in scenes}
     todo = []
+    refused: dict[str, str] = {}
     for name, case in cases.items():
+        archive = results / name / RESTART
         if not (case / "scene.json").exists():
-            generate(load_scene(name, **(overrides or {})), case)
-            print(f"{name}: generated in {case}", file=out, flush=True)
+            scene = load_scene(name, **(overrides or {}))
+            if archive.exists():
+                try:
+                    resumed = restore_checked(archive, case, scene)
+                except (SceneError, RestartError) as err:   # the other scenes go on
+                    refused[name] = str(err)
+                    print(f"{name}: not run: {err}", file=out, flush=True)
+                    continue
+                print(f"{name}: restored from {archive}, resumes from t = {resumed:g} s",
+                      file=out, flush=True)
+            else:
+                generate(scene, case)
+                print(f"{name}: generated in {case}", file=out, flush=True)
         if finished(case):
             print(f"{name}: finished before, not run again", file=out, flush=True)
         elif run:
@@ -82,17 +133,28 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
             summarize(case, results / case.name)
             print(f"{case.name}: summary in {results / case.name}", file=out, flush=True)
 
-    errors: dict[str, str] = {}
+    errors: dict[str, str] = dict(refused)
     if todo:
         print(f"running {', '.join(c.name for c in todo)}, {jobs} at once;"
               f" progress in each case's log.drum-case", file=out, flush=True)
         # the ranks a case was generated with (its scene.json), not the table's now
         cpus = {case: read_scene(case).n_procs for case in todo}
         # each scene's summary as soon as it ends: a batch stopped later keeps it
-        errors = asyncio.run(run_cases(todo, jobs, cpus=cpus, on_done=summarise))
-    for case in cases.values():
-        if case not in todo:
+        errors.update(asyncio.run(run_cases(todo, jobs, cpus=cpus, on_done=summarise)))
+    for name, case in cases.items():
+        if case not in todo and name not in refused:
             summarise(case)
+    for case in todo:       # carry an unfinished run to the next checkout
+        archive = results / case.name / RESTART
+        if finished(case):
+            if archive.exists():
+                archive.unlink()
+                print(f"{case.name}: finished; its restart archive removed", file=out, flush=True)
+        elif _status(case) == "interrupted":
+            pack(case, archive)
+            print(f"{case.name}: restart archive {archive}"
+                  f" ({archive.stat().st_size / 1e6:.1f} MB): commit it to resume elsewhere",
+                  file=out, flush=True)
     rows = study_figures(cases_dir, results / "study")
     print(study_markdown(rows), file=out)
     print(progress_table(cases_dir, scenes), file=out, flush=True)

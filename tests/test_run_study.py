@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import shutil
 import subprocess
 import sys
 
@@ -40,10 +41,22 @@ def test_a_stopped_study_resumes_and_summarises_every_scene(tmp_path):
     # the second scene was generated, not started
     assert (cases / "density" / "scene.json").exists()
     assert not (cases / "density" / "postProcessing" / "run_status.json").exists()
+    # the stopped scene is packed for the next checkout, the unstarted not
+    archive = tmp_path / "results" / "size" / "restart.tar.xz"
+    assert archive.exists() and "size: restart archive" in stdout
+    assert not (tmp_path / "results" / "density" / "restart.tar.xz").exists()
+    stopped_at = _status(cases / "size")["sim_time"]
 
+    # a new checkout: no cases/size/, only the archive in the results
+    shutil.rmtree(cases / "size")
     proc = _study(tmp_path)
     stdout, stderr = proc.communicate(timeout=900)
     assert proc.returncode == 0, stdout + stderr
+    assert f"size: restored from {archive}" in stdout
+    # it went on from where it stopped (the packed progress log goes on too)
+    log = (cases / "size" / "log.drum-case").read_text()
+    assert f"from t = {stopped_at:g} s" in log and "from t = 0 s" in log
+    assert not archive.exists() and "size: finished; its restart archive removed" in stdout
     for scene in ("size", "density"):
         status = _status(cases / scene)
         assert status["stopped_because"] == "cap" and status["sim_time"] == pytest.approx(0.5)
@@ -61,3 +74,24 @@ def test_a_stopped_study_resumes_and_summarises_every_scene(tmp_path):
     stdout, _ = proc.communicate(timeout=300)
     assert proc.returncode == 0
     assert "size: finished before, not run again" in stdout and "running" not in stdout
+
+
+def test_an_archive_of_a_changed_scene_is_refused_by_name(tmp_path):
+    """The table changed since the archive was packed: that scene is not run, the others are."""
+    from cases.generate import generate
+    from cases.restart import pack
+    from cases.scene import load_scene
+
+    packed = tmp_path / "packed" / "size"
+    generate(load_scene("size", cells=700, end_time=0.5, write_interval=0.1, rpm=3.0), packed)
+    subprocess.run(["./Allrun", "-mesh"], cwd=packed, check=True, capture_output=True)
+    pack(packed, tmp_path / "results" / "size" / "restart.tar.xz")
+    cmd = [sys.executable, str(ROOT / "scripts" / "run_study.py"), "size", "density",
+           "--jobs", "1", "--cases-dir", str(tmp_path / "cases"), "--results",
+           str(tmp_path / "results"), *TINY, "--set", "end_time=0.05", "--summaries-only"]
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 1
+    assert "size: not run:" in proc.stdout and "'rpm'" in proc.stdout
+    assert "'end_time'" in proc.stdout         # every changed parameter named
+    assert (tmp_path / "cases" / "density" / "scene.json").exists()
+    assert not (tmp_path / "cases" / "size").exists()

@@ -1,0 +1,121 @@
+"""A run's restart archive: carry an unfinished case to another checkout.
+
+A checkout keeps no time directories (``cases/<scene>/`` is not in git, and
+a new session's checkout starts without it), so a scene that needs more
+wall time than a session has would start over every session.
+:func:`pack` writes what a resume and the reports need into one ``.tar.xz``
+(about 1.2 MB for a 5456-cell three-phase case):
+
+- the case's own files (``Allrun``, ``Allclean``, ``scene.json``,
+  ``drum.geo``, ``system/``, ``constant/`` with the mesh, ``0.orig/``, ``0/``);
+- its newest complete written time, whole: the run resumes from it;
+- ``postProcessing/`` (run status, ``indices.csv``, ``bed.csv``, brought up
+  to date with every time on disk first): the reports keep the rows of the
+  times the archive leaves out
+  (:func:`postprocess.io.rows_not_on_disk`), so the index series, the
+  steady-state test and the summaries go on from where they were;
+- ``log.drum-case``, the progress so far.
+
+:func:`restore` unpacks it into a case folder that holds no run yet. The
+solver's own logs, the older times and ``processor*`` folders are left out.
+"""
+
+from __future__ import annotations
+
+import json
+import tarfile
+from pathlib import Path
+
+from cases.run import written_times
+
+#: files and folders of a case an archive always holds (when present)
+CASE_ITEMS = ("Allrun", "Allclean", "scene.json", "drum.geo", "system", "constant", "0.orig", "0",
+              "postProcessing", "log.drum-case")
+
+
+class RestartError(RuntimeError):
+    """An archive that cannot be written or restored where asked."""
+
+
+def _newest_complete(case: Path) -> Path | None:
+    """The newest written time beyond 0 that holds every field of the time before it."""
+    from cases.run import _time_folder, set_aside_incomplete
+
+    set_aside_incomplete(case)
+    times = [t for t in written_times(case) if t > 0]
+    return _time_folder(case, times[-1]) if times else None
+
+
+def _update_reports(case: Path) -> None:
+    """Measure every time on disk into ``bed.csv`` and ``indices.csv`` before most are left out.
+
+    A run stopped before its Allrun reached the reports (or its first
+    steady-state check) has no tables yet.
+    """
+    from postprocess.bed import BedError
+    from postprocess.io import CaseError
+    from postprocess.mixing import mixing_report
+    from postprocess.report import report
+
+    try:
+        report(case, maps=False)
+    except (BedError, CaseError) as err:
+        raise RestartError(f"{case}: its bed cannot be measured ({err})") from err
+    try:
+        mixing_report(case)
+    except CaseError:           # one solid: no mixing indices
+        pass
+
+
+def pack(case: Path, archive: Path) -> Path:
+    """Write ``case``'s restart archive to ``archive`` (a ``.tar.xz``).
+
+    Raises
+    ------
+    RestartError
+        When the case has no ``scene.json`` (not a generated case) or its
+        run is going on (``postProcessing/run_status.json`` says running).
+    """
+    case = Path(case)
+    if not (case / "scene.json").is_file():
+        raise RestartError(f"{case} is not a generated case (no scene.json)")
+    status = case / "postProcessing" / "run_status.json"
+    if status.exists() and json.loads(status.read_text()).get("status") == "running":
+        from postprocess.io import live_driver_pid
+
+        if live_driver_pid(case) is not None:
+            raise RestartError(f"{case} is running: stop it (its time is written) before packing")
+    newest = _newest_complete(case)
+    _update_reports(case)
+    archive = Path(archive)
+    archive.parent.mkdir(parents=True, exist_ok=True)
+    partial = archive.with_name(archive.name + ".part")
+    with tarfile.open(partial, "w:xz") as tar:
+        for name in CASE_ITEMS:
+            if (case / name).exists():
+                tar.add(case / name, arcname=name)
+        if newest is not None:
+            tar.add(newest, arcname=newest.name)
+    partial.replace(archive)        # never a half-written archive under the real name
+    return archive
+
+
+def restore(archive: Path, case: Path) -> float:
+    """Unpack ``archive`` into ``case``; return the time the run resumes from.
+
+    ``case`` may exist (freshly generated, say) but must hold no written time
+    beyond 0: an archive never overwrites a run.
+    """
+    case = Path(case)
+    if case.is_dir() and [t for t in written_times(case) if t > 0]:
+        raise RestartError(f"{case} already holds a run (times {written_times(case)[-1:]});"
+                           " not restoring over it")
+    case.mkdir(parents=True, exist_ok=True)
+    with tarfile.open(archive, "r:xz") as tar:
+        for member in tar.getmembers():
+            target = (case / member.name).resolve()
+            if case.resolve() not in target.parents and target != case.resolve():
+                raise RestartError(f"{archive}: member {member.name!r} lies outside the case")
+        tar.extractall(case)
+    times = [t for t in written_times(case) if t > 0]
+    return times[-1] if times else 0.0

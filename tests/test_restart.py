@@ -1,0 +1,67 @@
+"""Restart archives (cases/restart.py): a run packed here resumes in another checkout."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import tarfile
+
+import pytest
+
+from conftest import requires_openfoam
+
+pytestmark = [requires_openfoam, pytest.mark.openfoam]
+
+
+def _rows(path) -> dict[float, dict]:
+    return {float(r["time"]): r for r in csv.DictReader(open(path))}
+
+
+def test_a_packed_run_resumes_elsewhere_with_its_earlier_rows(tmp_path):
+    from cases.generate import generate
+    from cases.restart import RestartError, pack, restore
+    from cases.run import run_case
+    from cases.scene import load_scene
+
+    first = tmp_path / "here" / "size"
+    generate(load_scene("size", cells=700, end_time=0.3, write_interval=0.1,
+                        stop_when_steady=False), first)
+    subprocess.run(["./Allrun"], cwd=first, check=True, capture_output=True)
+    before_bed = _rows(first / "postProcessing" / "bed.csv")
+    before_mix = _rows(first / "postProcessing" / "indices.csv")
+    assert sorted(before_bed) == pytest.approx([0.0, 0.1, 0.2, 0.3])
+
+    archive = pack(first, tmp_path / "results" / "restart.tar.xz")
+    with tarfile.open(archive) as tar:
+        names = set(tar.getnames())
+    # the first and the newest time, not the ones between
+    assert {"0/alpha.small", "0.3/alpha.small", "0.3/U.large", "scene.json",
+            "constant/polyMesh/owner", "postProcessing/bed.csv"} <= names
+    assert not any(n.startswith(("0.1", "0.2")) for n in names)
+    assert archive.stat().st_size < 2e6
+
+    elsewhere = tmp_path / "there" / "size"
+    assert restore(archive, elsewhere) == pytest.approx(0.3)
+    with pytest.raises(RestartError, match="already holds a run"):
+        restore(archive, elsewhere)
+    assert run_case(elsewhere, end_time=0.5) == 0
+    subprocess.run(["./Allrun", "-norun"], cwd=elsewhere, check=True, capture_output=True)
+
+    bed = _rows(elsewhere / "postProcessing" / "bed.csv")
+    mix = _rows(elsewhere / "postProcessing" / "indices.csv")
+    for rows, earlier in ((bed, before_bed), (mix, before_mix)):
+        assert sorted(rows) == pytest.approx([0.0, 0.1, 0.2, 0.3, 0.4, 0.5])
+        for t in (0.1, 0.2):        # no longer on disk: kept from the packed table
+            assert rows[t] == earlier[t]
+    # the mass drift still refers to t = 0, and the run's totals go on
+    assert abs(float(bed[0.5]["mass_drift_small"])) < 1e-6
+    import json
+    status = json.loads((elsewhere / "postProcessing" / "run_status.json").read_text())
+    assert status["sim_time"] == pytest.approx(0.5) and status["start_time"] == pytest.approx(0.3)
+
+
+def test_pack_refuses_what_is_not_a_generated_case(tmp_path):
+    from cases.restart import RestartError, pack
+
+    with pytest.raises(RestartError, match="not a generated case"):
+        pack(tmp_path, tmp_path / "restart.tar.xz")
