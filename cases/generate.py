@@ -320,6 +320,13 @@ def main(argv: list[str] | None = None) -> int:
                     help="keep one whole time per this many seconds (default: a revolution)")
     th.add_argument("--recent", type=float,
                     help="keep the times of the last this many seconds whole (default: a revolution)")
+    pk = sub.add_parser("pack", help="write a stopped case's restart archive (cases.restart)")
+    pk.add_argument("case", type=Path)
+    pk.add_argument("-o", "--output", type=Path,
+                    help="the archive (default docs/results/<case name>/restart.tar.xz)")
+    rs = sub.add_parser("restore", help="unpack a restart archive into a case folder")
+    rs.add_argument("archive", type=Path)
+    rs.add_argument("case", type=Path)
     sub.add_parser("list", help="list the scenes of the table")
     sw = sub.add_parser("sweep", help="generate and run a parameter sweep from a TOML spec")
     sw.add_argument("spec", type=Path)
@@ -371,6 +378,20 @@ def main(argv: list[str] | None = None) -> int:
                                       period if args.recent is None else args.recent)
             print(f"{args.case}: {done.thinned} times thinned, {done.kept_whole} kept whole,"
                   f" {done.freed_bytes / 1e6:.0f} MB freed; {case_size_mb(args.case):.0f} MB now")
+        elif args.command in ("pack", "restore"):
+            from cases.restart import RestartError, pack, restore
+
+            try:
+                if args.command == "pack":
+                    out = pack(args.case, args.output or ROOT / "docs" / "results"
+                               / Path(args.case).resolve().name / "restart.tar.xz")
+                    print(f"{out}: {out.stat().st_size / 1e6:.1f} MB")
+                else:
+                    t = restore(args.archive, args.case)
+                    print(f"{args.case}: restored; resumes from t = {t:g} s")
+            except RestartError as err:
+                print(f"drum-case: error: {err}", file=sys.stderr)
+                return 2
         elif args.command == "list":
             for name, raw in load_table().items():
                 print(f"{name:16s} {raw.get('notes', '')}")

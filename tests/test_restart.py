@@ -65,3 +65,11 @@ def test_pack_refuses_what_is_not_a_generated_case(tmp_path):
 
     with pytest.raises(RestartError, match="not a generated case"):
         pack(tmp_path, tmp_path / "restart.tar.xz")
+
+
+def test_the_cli_names_what_it_refuses(tmp_path, capsys):
+    from cases.generate import main
+
+    assert main(["pack", str(tmp_path), "-o", str(tmp_path / "a.tar.xz")]) == 2
+    assert "not a generated case" in capsys.readouterr().err
+    assert not (tmp_path / "a.tar.xz").exists()
