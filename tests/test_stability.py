@@ -41,7 +41,10 @@ def test_a_rerun_resumes_interrupted_cases_and_skips_the_others(tmp_path, monkey
 
     out = tmp_path / "table.csv"
     write_table(out, [{"case": "10 rpm", "status": "finished", "healthy": "True"},
-                      {"case": "30 rpm", "status": "interrupted", "healthy": "False"}])
+                      {"case": "30 rpm", "status": "interrupted", "healthy": "False"},
+                      {"case": "fill 30 %", "status": "finished", "healthy": "True"},
+                      {"case": "a case no longer named", "status": "finished",
+                       "healthy": "True"}])
     ran = []
 
     def fake_run(name, sim_time, workdir, cells=1400):
@@ -52,6 +55,11 @@ def test_a_rerun_resumes_interrupted_cases_and_skips_the_others(tmp_path, monkey
     stability.main(["--only", "10 rpm", "30 rpm", "--workdir", str(tmp_path / "w"),
                     "-o", str(out)])
     assert ran == ["30 rpm"]
+    # the rows of cases it did not run are kept, in the table's order
+    from postprocess.tables import read_table
+
+    assert [r["case"] for r in read_table(out)] == ["fill 30 %", "10 rpm", "30 rpm",
+                                                    "a case no longer named"]
 
 
 def test_the_readme_table_is_printed_from_the_csv(tmp_path, capsys):
