@@ -26,7 +26,7 @@ import json
 import tarfile
 from pathlib import Path
 
-from cases.run import written_times
+from cases.run import last_run, reached_end, written_times
 
 #: files and folders of a case an archive always holds (when present)
 CASE_ITEMS = ("Allrun", "Allclean", "scene.json", "drum.geo", "system", "constant", "0.orig", "0",
@@ -79,8 +79,7 @@ def pack(case: Path, archive: Path) -> Path:
     case = Path(case)
     if not (case / "scene.json").is_file():
         raise RestartError(f"{case} is not a generated case (no scene.json)")
-    status = case / "postProcessing" / "run_status.json"
-    if status.exists() and json.loads(status.read_text()).get("status") == "running":
+    if last_run(case).get("status") == "running":
         from postprocess.io import live_driver_pid
 
         if live_driver_pid(case) is not None:
@@ -119,3 +118,52 @@ def restore(archive: Path, case: Path) -> float:
         tar.extractall(case)
     times = [t for t in written_times(case) if t > 0]
     return times[-1] if times else 0.0
+
+
+def scene_changes(archive: Path, scene) -> list[str]:
+    """The parameters in which ``scene`` differs from the scene ``archive`` was packed from."""
+    import tempfile
+
+    from cases.generate import generate
+
+    with tempfile.TemporaryDirectory() as tmp:
+        now = json.loads((generate(scene, Path(tmp) / "case") / "scene.json").read_text())
+    with tarfile.open(archive, "r:xz") as tar:
+        member = tar.extractfile("scene.json")
+        if member is None:
+            raise RestartError(f"{archive} holds no scene.json")
+        then = json.load(member)
+    return sorted(k for k in {*now, *then} if now.get(k) != then.get(k))
+
+
+def restore_scene(archive: Path, case: Path, scene) -> float:
+    """Restore ``archive`` into ``case`` if it was packed from ``scene``; the resume time.
+
+    Resuming a run under changed parameters would mix two scenes: an
+    archive of another scene is refused, naming the changed parameters.
+    """
+    changed = scene_changes(archive, scene)
+    if changed:
+        raise RestartError(f"{archive} was packed from another {scene.name!r}: parameter"
+                           f"{'s' if len(changed) > 1 else ''} {', '.join(map(repr, changed))}"
+                           " changed since; delete the archive to start over")
+    return restore(archive, case)
+
+
+def carry_over(case: Path, archive: Path) -> str | None:
+    """After a run: pack a stopped case into ``archive``, or remove the archive of a finished one.
+
+    Returns what was done, as a line to print, or None (a run that failed
+    or diverged is not packed: resumed, it would fail again).
+    """
+    archive = Path(archive)
+    if reached_end(case):
+        if archive.exists():
+            archive.unlink()
+            return f"{Path(case).name}: finished; its restart archive {archive} removed"
+        return None
+    if last_run(case).get("status") == "interrupted":
+        pack(case, archive)
+        return (f"{Path(case).name}: restart archive {archive}"
+                f" ({archive.stat().st_size / 1e6:.1f} MB): commit it to resume elsewhere")
+    return None

@@ -115,6 +115,19 @@ class RunStatus:
         return self.sim_time / self.period if self.period else math.nan
 
 
+def last_run(case: Path) -> dict:
+    """The case's ``postProcessing/run_status.json`` (empty before any run)."""
+    path = Path(case) / "postProcessing" / "run_status.json"
+    return json.loads(path.read_text()) if path.exists() else {}
+
+
+def reached_end(case: Path) -> bool:
+    """Whether a case's last run reached its end: its end time, a steady stop or its cap."""
+    record = last_run(case)
+    return record.get("status") == "finished" or record.get("stopped_because") in ("steady",
+                                                                                   "cap")
+
+
 def written_times(case: Path) -> list[float]:
     """Times written in the case (serial, or processor0 for a decomposed case)."""
     def times(d: Path) -> list[float]:

@@ -39,13 +39,13 @@ from __future__ import annotations
 
 import argparse
 import asyncio
-import json
 import sys
 from pathlib import Path
 
 from cases.batch import NOT_STARTED, run_cases
 from cases.generate import generate, parse_overrides, read_scene
-from cases.restart import RestartError, pack, restore
+from cases.restart import RestartError, carry_over, restore_scene
+from cases.run import reached_end
 from cases.scene import SceneError, load_scene, load_table
 from scene_progress import progress_table
 from study_figures import markdown as study_markdown
@@ -55,43 +55,6 @@ from summarize_run import summarize
 ROOT = Path(__file__).resolve().parent.parent
 #: a scene's restart archive, in its results folder (cases.restart)
 RESTART = "restart.tar.xz"
-
-
-def _status(case: Path) -> str | None:
-    path = case / "postProcessing" / "run_status.json"
-    return json.loads(path.read_text()).get("status") if path.exists() else None
-
-
-def restore_checked(archive: Path, case: Path, scene) -> float:
-    """Restore a scene's restart archive into ``case`` if it was made from ``scene``.
-
-    The archived ``scene.json`` must equal what the table generates now:
-    resuming a run under changed parameters would mix two scenes.
-    """
-    import tarfile
-    import tempfile
-
-    with tempfile.TemporaryDirectory() as tmp:
-        fresh = generate(scene, Path(tmp) / "case")
-        now = json.loads((fresh / "scene.json").read_text())
-    with tarfile.open(archive, "r:xz") as tar:
-        then = json.load(tar.extractfile("scene.json"))
-    changed = sorted(k for k in {*now, *then} if now.get(k) != then.get(k))
-    if changed:
-        raise SceneError(f"{archive} was packed from another scene {scene.name!r}: parameter"
-                         f"{'s' if len(changed) > 1 else ''} {', '.join(map(repr, changed))}"
-                         " changed since; delete the archive to start the scene over")
-    return restore(archive, case)
-
-
-def finished(case: Path) -> bool:
-    """Whether a case's last run reached its end (its cap, a steady stop or end_time)."""
-    status = case / "postProcessing" / "run_status.json"
-    if not status.exists():
-        return False
-    record = json.loads(status.read_text())
-    return record.get("status") == "finished" or record.get("stopped_because") in ("steady",
-                                                                                   "cap")
 
 
 def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
@@ -110,8 +73,8 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
             scene = load_scene(name, **(overrides or {}))
             if archive.exists():
                 try:
-                    resumed = restore_checked(archive, case, scene)
-                except (SceneError, RestartError) as err:   # the other scenes go on
+                    resumed = restore_scene(archive, case, scene)
+                except RestartError as err:   # the other scenes go on
                     refused[name] = str(err)
                     print(f"{name}: not run: {err}", file=out, flush=True)
                     continue
@@ -120,7 +83,7 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
             else:
                 generate(scene, case)
                 print(f"{name}: generated in {case}", file=out, flush=True)
-        if finished(case):
+        if reached_end(case):
             print(f"{name}: finished before, not run again", file=out, flush=True)
         elif run:
             todo.append(case)
@@ -145,16 +108,9 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
         if case not in todo and name not in refused:
             summarise(case)
     for case in todo:       # carry an unfinished run to the next checkout
-        archive = results / case.name / RESTART
-        if finished(case):
-            if archive.exists():
-                archive.unlink()
-                print(f"{case.name}: finished; its restart archive removed", file=out, flush=True)
-        elif _status(case) == "interrupted":
-            pack(case, archive)
-            print(f"{case.name}: restart archive {archive}"
-                  f" ({archive.stat().st_size / 1e6:.1f} MB): commit it to resume elsewhere",
-                  file=out, flush=True)
+        done = carry_over(case, results / case.name / RESTART)
+        if done:
+            print(done, file=out, flush=True)
     rows = study_figures(cases_dir, results / "study")
     print(study_markdown(rows), file=out)
     print(progress_table(cases_dir, scenes), file=out, flush=True)

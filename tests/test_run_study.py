@@ -56,7 +56,7 @@ def test_a_stopped_study_resumes_and_summarises_every_scene(tmp_path):
     # it went on from where it stopped (the packed progress log goes on too)
     log = (cases / "size" / "log.drum-case").read_text()
     assert f"from t = {stopped_at:g} s" in log and "from t = 0 s" in log
-    assert not archive.exists() and "size: finished; its restart archive removed" in stdout
+    assert not archive.exists() and "size: finished; its restart archive" in stdout
     for scene in ("size", "density"):
         status = _status(cases / scene)
         assert status["stopped_because"] == "cap" and status["sim_time"] == pytest.approx(0.5)
