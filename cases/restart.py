@@ -17,7 +17,8 @@ wall time than a session has would start over every session.
 - ``log.drum-case``, the progress so far.
 
 :func:`restore` unpacks it into a case folder that holds no run yet. The
-solver's own logs, the older times and ``processor*`` folders are left out.
+solver's own logs, the older times and ``processor*`` folders are left out
+(a decomposed case is reconstructed first; the resumed run decomposes again).
 """
 
 from __future__ import annotations
@@ -84,6 +85,15 @@ def pack(case: Path, archive: Path) -> Path:
 
         if live_driver_pid(case) is not None:
             raise RestartError(f"{case} is running: stop it (its time is written) before packing")
+    if (case / "processor0").is_dir():
+        # a decomposed run stopped by a signal wrote its newest time in the
+        # processor folders alone (cases.run reconstructs finished runs only)
+        import subprocess
+
+        with open(case / "log.reconstructPar", "w") as log:
+            if subprocess.run(["reconstructPar", "-newTimes"], cwd=case, stdout=log,
+                              stderr=subprocess.STDOUT).returncode:
+                raise RestartError(f"{case}: reconstructPar failed, see log.reconstructPar")
     newest = _newest_complete(case)
     _update_reports(case)
     archive = Path(archive)

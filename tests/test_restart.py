@@ -73,3 +73,23 @@ def test_the_cli_names_what_it_refuses(tmp_path, capsys):
     assert main(["pack", str(tmp_path), "-o", str(tmp_path / "a.tar.xz")]) == 2
     assert "not a generated case" in capsys.readouterr().err
     assert not (tmp_path / "a.tar.xz").exists()
+
+
+def test_a_decomposed_case_is_reconstructed_before_packing(tmp_path):
+    """The newest time of a stopped 2-rank run is in processor*/ alone: it is packed too."""
+    import shutil
+
+    from cases.generate import generate
+    from cases.restart import pack
+    from cases.run import run_case
+    from cases.scene import load_scene
+
+    case = tmp_path / "size"
+    generate(load_scene("size", cells=700, end_time=0.2, write_interval=0.1, n_procs=2,
+                        stop_when_steady=False), case)
+    subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
+    assert run_case(case) == 0
+    shutil.rmtree(case / "0.2")     # as after a stop: not reconstructed
+    with tarfile.open(pack(case, tmp_path / "restart.tar.xz")) as tar:
+        names = set(tar.getnames())
+    assert "0.2/alpha.small" in names and not any(n.startswith("processor") for n in names)
