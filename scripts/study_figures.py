@@ -13,8 +13,10 @@ from 0 to alphaMax, real cell polygons):
 
 Table (``study_vs_ours.csv``, also printed as Markdown): per scene, what the
 study reports and what our run shows (``verdict``: mixed or segregated by
-the Lacey index, and where the small (or, at one size, the light) phase sits), revolutions run, final Lacey and Poole
-indices, the radial segregation index (positive: the small phase nearer the
+the Lacey index, and where the small (or, at one size, the light) phase
+sits, each on the mean over the last revolution run once there is one:
+the snapshots of an avalanching bed swing by about 0.02 in Lacey),
+revolutions run, that mean Lacey, the final Lacey and Poole indices, the radial segregation index (positive: the small phase nearer the
 core of the bed), the large phase's depth below the surface against the
 small phase's, steady-state time and tau (from ``drum-post indices``).
 
@@ -36,7 +38,7 @@ from pathlib import Path
 
 from postprocess.compare import montage
 from postprocess.io import CaseError, DrumCase
-from postprocess.mixing import final_indices
+from postprocess.mixing import final_indices, window_means
 from postprocess.tables import write_table
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -67,6 +69,16 @@ STUDY = {
 LACEY_MIXED = 0.95
 
 
+#: suffix of the means over the last revolution run (:func:`_ours`)
+LAST_REV = "_last_rev"
+
+
+def _value(row: dict, key: str) -> float:
+    """The last revolution's mean of ``key`` where known, else the last snapshot's value."""
+    mean = row.get(key + LAST_REV, math.nan)
+    return mean if math.isfinite(mean) else row.get(key, math.nan)
+
+
 def verdict(row: dict) -> str:
     """What our run shows, in the words of the study's conclusions.
 
@@ -74,16 +86,22 @@ def verdict(row: dict) -> str:
     where the small (or light) phase sits by the sign of the radial
     segregation index and, where the depths are known, by its mean depth
     below the free surface against the other phase's; each with its number.
+    Each is the mean over the last revolution where the row has it (the
+    snapshots of an avalanching bed swing by about 0.02 in Lacey), else the
+    last snapshot's.
     """
-    lacey, radial = row["lacey"], row["radial_segregation"]
+    lacey, radial = _value(row, "lacey"), _value(row, "radial_segregation")
     if not math.isfinite(lacey):
         return "-"
     state = "mixed" if lacey >= LACEY_MIXED else "segregated"
+    mean = " over the last revolution" if math.isfinite(row.get("lacey" + LAST_REV, math.nan)) \
+        else ""
     if not math.isfinite(radial):
-        return f"{state} (Lacey {lacey:.2f})"
+        return f"{state} (Lacey {lacey:.2f}{mean})"
     where = "nearer the bed's core" if radial > 0 else "outside the bed's core"
-    text = f"{state} (Lacey {lacey:.2f}); the small (or light) phase {where} (radial {radial:+.3f})"
-    gap = row.get("depth_small", math.nan) - row.get("depth_large", math.nan)
+    text = (f"{state} (Lacey {lacey:.2f}{mean}); the small (or light) phase {where}"
+            f" (radial {radial:+.3f})")
+    gap = _value(row, "depth_small") - _value(row, "depth_large")
     if math.isfinite(gap):
         text += (f", {1e3 * abs(gap):.1f} mm {'deeper' if gap > 0 else 'shallower'} below the"
                  " surface than the other")
@@ -91,13 +109,13 @@ def verdict(row: dict) -> str:
 
 
 def fill_effect(rows: list[dict]) -> str:
-    """The spread of the final Lacey index over the fill scenes that ran."""
-    fills = {r["scene"]: r["lacey"] for r in rows
-             if r["scene"].startswith("fill") and math.isfinite(r["lacey"])}
+    """The spread of the Lacey index (as :func:`verdict` takes it) over the fill scenes that ran."""
+    fills = {r["scene"]: _value(r, "lacey") for r in rows
+             if r["scene"].startswith("fill") and math.isfinite(_value(r, "lacey"))}
     if len(fills) < 2:
         return f"fill: {len(fills)} of 3 fill scenes ran; no comparison yet"
     lo, hi = min(fills.values()), max(fills.values())
-    return (f"fill: the final Lacey index spans {lo:.3f}-{hi:.3f} (spread {hi - lo:.3f})"
+    return (f"fill: the Lacey index spans {lo:.3f}-{hi:.3f} (spread {hi - lo:.3f})"
             f" over {', '.join(sorted(fills))}")
 
 
@@ -107,7 +125,14 @@ def _ours(case_dir: Path) -> dict:
     status = json.loads(status_path.read_text()) if status_path.exists() else {}
     run = (status.get("stopped_because") or status.get("status", "unknown")
            if (case_dir / "postProcessing" / "indices.csv").exists() else "not run")
-    return {**final_indices(case_dir), "run": run}
+    values = {**final_indices(case_dir), "run": run}
+    # the means over the last revolution run, once a revolution has run
+    revs = values["revolutions"]
+    if math.isfinite(revs) and revs >= 1.0:
+        period = 60.0 / json.loads((case_dir / "scene.json").read_text())["rpm"]
+        means = window_means(case_dir, (revs - 1.0) * period)
+        values.update({k + LAST_REV: means[k] for k in means if k != "revolutions"})
+    return values
 
 
 def _drawable(case_dir: Path) -> DrumCase | None:
@@ -141,11 +166,12 @@ def study_figures(cases_dir: Path, out: Path) -> list[dict]:
 
 
 def markdown(rows: list[dict]) -> str:
-    head = ("| scene | study | ours | revolutions | Lacey | Poole | radial segregation |"
-            " steady from [s] | tau [s] | run |")
-    lines = [head, "|" + "---|" * 10]
+    head = ("| scene | study | ours | revolutions | Lacey (last revolution) | Lacey | Poole |"
+            " radial segregation | steady from [s] | tau [s] | run |")
+    lines = [head, "|" + "---|" * 11]
     for r in rows:
         lines.append(f"| {r['scene']} | {r['study']} | {r['ours']} | {r['revolutions']:.2f}"
+                     f" | {r.get('lacey' + LAST_REV, math.nan):.3f}"
                      f" | {r['lacey']:.3f} | {r['poole']:.3f} | {r['radial_segregation']:+.3f}"
                      f" | {r['steady_state_time_s']:.0f} | {r['tau_s']:.0f} | {r['run']} |")
     return "\n".join(lines) + f"\n\n{fill_effect(rows)} (the study: little effect)"

@@ -28,6 +28,32 @@ def test_verdict_names_the_state_and_the_side_with_their_numbers():
             {"scene": "fill20", "lacey": nan}, {"scene": "size", "lacey": 0.1}]
     assert "0.800-0.850 (spread 0.050)" in fill_effect(rows)
     assert "1 of 3" in fill_effect(rows[1:])
+    # the last revolution's means, where a row has them, over the last snapshot
+    averaged = {"lacey": 0.96, "radial_segregation": 0.01, "lacey_last_rev": 0.93,
+                "radial_segregation_last_rev": -0.05}
+    assert verdict(averaged).startswith("segregated (Lacey 0.93 over the last revolution);"
+                                        " the small (or light) phase outside the bed's core"
+                                        " (radial -0.050)")
+    assert "0.800-0.930" in fill_effect([rows[0], {"scene": "fill15", **averaged}])
+
+
+def test_a_scene_past_a_revolution_gets_its_last_revolution_means(tmp_path):
+    import json
+
+    from study_figures import _ours
+
+    case = tmp_path / "fill15"
+    (case / "postProcessing").mkdir(parents=True)
+    (case / "scene.json").write_text(json.dumps({"rpm": 2.0}))
+    with open(case / "postProcessing" / "indices.csv", "w") as fh:   # 2 revolutions
+        fh.write("time,revolutions,lacey,poole,radial_segregation,depth_small,depth_large\n")
+        for t in range(0, 61):
+            lacey = 0.90 if t < 30 else (0.92 if t % 2 else 0.96)   # swings in the last
+            fh.write(f"{t},{t / 30},{lacey},0.1,-0.05,0.02,0.018\n")
+    row = _ours(case)
+    assert row["lacey"] == pytest.approx(0.96)                       # the last snapshot
+    assert row["lacey_last_rev"] == pytest.approx((16 * 0.96 + 15 * 0.92) / 31)   # 30-60 s
+    assert row["radial_segregation_last_rev"] == pytest.approx(-0.05)
 
 
 @requires_openfoam
