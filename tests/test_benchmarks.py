@@ -55,3 +55,30 @@ def test_every_angle_study_variant_is_a_valid_scene():
     for name, overrides in VARIANTS.items():
         scene = "size" if len(overrides.get("phases", [None])) == 2 else "monodisperse"
         load_scene(scene, **overrides)  # a bad value raises SceneError, naming it
+
+
+def test_bench_profile_times_the_solver_s_sections_without_touching_the_case(tmp_path, capsys):
+    import subprocess
+
+    from bench_profile import main
+    from cases.generate import generate
+    from cases.scene import load_scene
+
+    case = generate(load_scene("size", cells=700, end_time=0.1, write_interval=0.1,
+                               stop_when_steady=False), tmp_path / "size")
+    subprocess.run(["./Allrun"], cwd=case, check=True, capture_output=True)
+    before = sorted(p.name for p in case.iterdir())
+    out = tmp_path / "profile.csv"
+    assert main([str(case), "--sim-time", "0.02", "-o", str(out)]) == 0
+    assert sorted(p.name for p in case.iterdir()) == before
+    rows = {r["section"]: r for r in csv.DictReader(open(out))}
+    run = next(r for s, r in rows.items() if s.startswith("time.run() ") and "not in" not in s)
+    assert float(run["share"]) == 1.0 and int(run["calls"]) > 1       # the steps
+    pressure = rows["fvMatrix::solve.p_rgh"]
+    assert 0 < float(pressure["share"]) < 1
+    # its own (unprofiled) time is a part of it
+    own = float(rows["time.run() (not in a section below)"]["total_s"])
+    assert 0 <= own <= float(run["total_s"])
+    assert "| fvMatrix::solve.p_rgh |" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        main([str(case), "--sim-time", "0"])

@@ -1,0 +1,144 @@
+#!/usr/bin/env python3
+"""Where a step's time goes: OpenFOAM's own profiling of a short run from a case's newest time.
+
+Copies a run case's set-up and its newest whole written time to a scratch
+folder, switches on OpenFOAM's profiling (``controlDict``: ``profiling {
+active true; }``), runs the case's solver for ``--sim-time`` seconds and
+reads the solver's timings (``<time>/uniform/profiling``): per profiled
+section, its calls, its total wall seconds and its share of the run. What
+the solver does not profile (the assembly of the phases' equations, MULES,
+the interfacial models) is the "time.run() (not in a section below)" row.
+The case itself is not touched.
+
+Usage::
+
+    python scripts/bench_profile.py CASE [--sim-time 2] [-o docs/results/profile.csv]
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from foamlib import FoamFile
+
+from postprocess.tables import write_table
+
+#: the case's own files a run needs, besides its newest time
+SET_UP = ("system", "constant", "0", "scene.json")
+
+
+def _newest_whole(case: Path) -> Path:
+    """The newest written time holding the velocities (thinned times hold alpha alone)."""
+    times = sorted((float(p.name), p) for p in case.iterdir()
+                   if p.is_dir() and re.fullmatch(r"[0-9.eE+-]+", p.name) and float(p.name) > 0)
+    for _, path in reversed(times):
+        if any(f.name.startswith("U.") for f in path.iterdir()):
+            return path
+    raise SystemExit(f"bench_profile: {case} has no written time beyond 0 with velocities:"
+                     " run it first")
+
+
+def parse_profiling(path: Path) -> list[dict]:
+    """The sections of an OpenFOAM ``uniform/profiling`` file, longest first.
+
+    Each row: ``section``, ``calls``, ``total_s`` (wall seconds, children
+    included), ``self_s`` (without its profiled children) and ``parent``.
+    """
+    text = path.read_text()
+    rows = []
+    for body in re.findall(r"trigger\d+\s*\{([^}]*)\}", text):
+        d = {k: v.strip() for k, v in re.findall(r"(\w+)\s+([^;]+);", body)}
+        rows.append({"id": int(d["id"]), "parent": int(d["parentId"]) if "parentId" in d else None,
+                     "section": d["description"].strip('"'), "calls": int(d["calls"]),
+                     "total_s": float(d["totalTime"]),
+                     "self_s": float(d["totalTime"]) - float(d.get("childTime", 0.0))})
+    return sorted(rows, key=lambda r: -r["total_s"])
+
+
+def profile(case: Path, sim_time: float, solver: str | None = None) -> list[dict]:
+    """Run ``case`` from its newest whole time for ``sim_time`` s with profiling; the sections.
+
+    Rows as :func:`parse_profiling`, with ``share`` of the run's ``time.run()``
+    and a row for the run's own unprofiled time.
+    """
+    import json
+
+    case = Path(case)
+    start = _newest_whole(case)
+    solver = solver or json.loads((case / "scene.json").read_text())["solver"]
+    with tempfile.TemporaryDirectory(prefix="profile_") as tmp:
+        work = Path(tmp)
+        for name in SET_UP:
+            src = case / name
+            if src.is_dir():
+                shutil.copytree(src, work / name)
+            elif src.exists():
+                shutil.copy2(src, work / name)
+        shutil.copytree(start, work / start.name)
+        t0 = float(start.name)
+        control = FoamFile(work / "system" / "controlDict")
+        control["startFrom"] = "latestTime"
+        control["endTime"] = t0 + sim_time
+        control["writeControl"] = "adjustableRunTime"
+        control["writeInterval"] = sim_time      # one write: the end, with the timings
+        control["profiling"] = {"active": True, "cpuInfo": False, "memInfo": False,
+                                "sysInfo": False}
+        with open(work / f"log.{solver}", "w") as log:
+            if subprocess.run([solver], cwd=work, stdout=log, stderr=subprocess.STDOUT).returncode:
+                raise SystemExit(f"bench_profile: {solver} failed; see its log:\n"
+                                 + "\n".join((work / f"log.{solver}").read_text()
+                                             .splitlines()[-15:]))
+        written = [p for p in work.iterdir() if (p / "uniform" / "profiling").exists()]
+        if not written:
+            raise SystemExit("bench_profile: the run wrote no profiling")
+        rows = parse_profiling(max(written, key=lambda p: float(p.name)) / "uniform" / "profiling")
+    run = next(r for r in rows if r["section"].startswith("time.run()"))
+    steps = run["calls"]
+    out = [{**r, "share": r["total_s"] / run["total_s"], "per_step_ms": 1e3 * r["total_s"] / steps}
+           for r in rows if r["parent"] == run["id"] or _under(rows, r, run["id"])]
+    out.append({"section": "time.run() (not in a section below)", "calls": steps,
+                "total_s": run["self_s"], "self_s": run["self_s"], "parent": None, "id": None,
+                "share": run["self_s"] / run["total_s"],
+                "per_step_ms": 1e3 * run["self_s"] / steps})
+    out.insert(0, {**run, "share": 1.0, "per_step_ms": 1e3 * run["total_s"] / steps})
+    return out
+
+
+def _under(rows: list[dict], row: dict, ancestor: int) -> bool:
+    by_id = {r["id"]: r for r in rows}
+    parent = row["parent"]
+    while parent is not None:
+        if parent == ancestor:
+            return True
+        parent = by_id.get(parent, {}).get("parent")
+    return False
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("case", type=Path)
+    parser.add_argument("--sim-time", type=float, default=2.0, help="simulated seconds")
+    parser.add_argument("-o", "--output", type=Path, help="write the sections as CSV")
+    args = parser.parse_args(argv)
+    if args.sim_time <= 0:
+        parser.error(f"parameter '--sim-time' must be positive, got {args.sim_time}")
+    rows = profile(args.case, args.sim_time)
+    keys = ("section", "calls", "total_s", "self_s", "share", "per_step_ms")
+    if args.output:
+        write_table(args.output, [{k: r[k] for k in keys} for r in rows])
+    print("| section | calls | wall s | own wall s | share of the run | ms per step |")
+    print("|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['section']} | {r['calls']} | {r['total_s']:.2f} | {r['self_s']:.2f}"
+              f" | {100 * r['share']:.1f} % | {r['per_step_ms']:.1f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
