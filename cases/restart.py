@@ -1,4 +1,4 @@
-"""A run's restart archive: carry an unfinished case to another checkout.
+"""A run's restart archive: carry a case to another checkout.
 
 A checkout keeps no time directories (``cases/<scene>/`` is not in git, and
 a new session's checkout starts without it), so a scene that needs more
@@ -15,6 +15,10 @@ wall time than a session has would start over every session.
   (:func:`postprocess.io.rows_not_on_disk`), so the index series, the
   steady-state test and the summaries go on from where they were;
 - ``log.drum-case``, the progress so far.
+
+The reports' PNGs are left out (drawn again). A finished case is packed
+too: another checkout then draws its figures and tables from it, or runs it
+further, without running it again.
 
 :func:`restore` unpacks it into a case folder that holds no run yet. The
 solver's own logs, the older times and ``processor*`` folders are left out
@@ -68,6 +72,11 @@ def _update_reports(case: Path) -> None:
         pass
 
 
+def _no_images(member: tarfile.TarInfo) -> tarfile.TarInfo | None:
+    # the reports' PNGs are drawn again from the tables and the newest time
+    return None if member.name.endswith(".png") else member
+
+
 def pack(case: Path, archive: Path) -> Path:
     """Write ``case``'s restart archive to ``archive`` (a ``.tar.xz``).
 
@@ -102,7 +111,7 @@ def pack(case: Path, archive: Path) -> Path:
     with tarfile.open(partial, "w:xz") as tar:
         for name in CASE_ITEMS:
             if (case / name).exists():
-                tar.add(case / name, arcname=name)
+                tar.add(case / name, arcname=name, filter=_no_images)
         if newest is not None:
             tar.add(newest, arcname=newest.name)
     partial.replace(archive)        # never a half-written archive under the real name
@@ -161,19 +170,17 @@ def restore_scene(archive: Path, case: Path, scene) -> float:
 
 
 def carry_over(case: Path, archive: Path) -> str | None:
-    """After a run: pack a stopped case into ``archive``, or remove the archive of a finished one.
+    """After a run: pack the case into ``archive`` if it stopped or reached its end.
 
-    Returns what was done, as a line to print, or None (a run that failed
-    or diverged is not packed: resumed, it would fail again).
+    A stopped run's archive lets another checkout resume it; a finished
+    one's lets it draw the figures and tables, or run the case further,
+    without running it again. Returns what was done, as a line to print, or
+    None (a run that failed or diverged is not packed: resumed, it would
+    fail again).
     """
-    archive = Path(archive)
-    if reached_end(case):
-        if archive.exists():
-            archive.unlink()
-            return f"{Path(case).name}: finished; its restart archive {archive} removed"
+    if not (reached_end(case) or last_run(case).get("status") == "interrupted"):
         return None
-    if last_run(case).get("status") == "interrupted":
-        pack(case, archive)
-        return (f"{Path(case).name}: restart archive {archive}"
-                f" ({archive.stat().st_size / 1e6:.1f} MB): commit it to resume elsewhere")
-    return None
+    archive = pack(case, archive)
+    state = "finished" if reached_end(case) else "stopped"
+    return (f"{Path(case).name}: {state}; archive {archive} ({archive.stat().st_size / 1e6:.1f}"
+            " MB): commit it to resume or redraw elsewhere")

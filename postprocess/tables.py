@@ -32,6 +32,27 @@ def read_table(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(fh))
 
 
+def typed_row(row: dict[str, str]) -> dict[str, Any]:
+    """A row read back by :func:`read_table` with its numbers and flags typed, its blanks left out.
+
+    ``"True"``/``"False"`` become booleans, integers and floats numbers
+    (``"nan"`` a float); other text stays text. Written again by
+    :func:`write_table`, the row reads as it did.
+    """
+    out: dict[str, Any] = {}
+    for key, text in row.items():
+        if text in ("True", "False"):
+            out[key] = text == "True"
+        elif text != "":
+            for kind in (int, float, str):
+                try:
+                    out[key] = kind(text)
+                    break
+                except ValueError:
+                    pass
+    return out
+
+
 def format_row(row: dict[str, Any], digits: int = 3) -> str:
     """One row as a console line: values joined by `` | ``, floats to ``digits``."""
     return " | ".join(f"{v:.{digits}g}" if isinstance(v, float) else str(v)

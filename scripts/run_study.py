@@ -10,13 +10,14 @@ A scene whose run has finished is not run again. A stop signal (Ctrl-C,
 SIGTERM, the end of a session) makes the running scenes write the time they
 have reached; running the script again resumes them.
 
-A scene stopped before its end is packed into ``RESULTS/<scene>/restart.tar.xz``
-(:mod:`cases.restart`: its newest time, its reports' tables, about 1.2 MB):
-committed, it lets the next checkout, which has no ``cases/<scene>/``,
-resume the run where it stopped instead of starting over. The archive is
-restored when the case is missing and was packed from the scene the table
-gives now (else that scene is refused, by name of the changed parameters);
-it is removed once the scene finishes.
+A scene that stops or finishes is packed into ``RESULTS/<scene>/restart.tar.xz``
+(:mod:`cases.restart`: its mesh, its newest time, its reports' tables,
+about 1.2 MB). Committed, it is restored by a later call in a checkout
+that has no ``cases/<scene>/`` (a new session's): a stopped run resumes
+where it stopped, and a finished one serves the summaries, figures and
+tables without running again. An archive packed from another scene than
+the table's (a parameter changed since) is refused, naming the changed
+parameters, and the other scenes go on.
 
 Afterwards, for every scene that has run (finished or not):
 
@@ -53,7 +54,7 @@ from study_figures import study_figures
 from summarize_run import summarize
 
 ROOT = Path(__file__).resolve().parent.parent
-#: a scene's restart archive, in its results folder (cases.restart)
+#: a scene's case archive, in its results folder (cases.restart)
 RESTART = "restart.tar.xz"
 
 
@@ -107,10 +108,13 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
     for name, case in cases.items():
         if case not in todo and name not in refused:
             summarise(case)
-    for case in todo:       # carry an unfinished run to the next checkout
-        done = carry_over(case, results / case.name / RESTART)
-        if done:
-            print(done, file=out, flush=True)
+    # carry each case that ran here, or has no archive yet, to the next checkout
+    for name, case in cases.items():
+        archive = results / name / RESTART
+        if name not in refused and (case in todo or not archive.exists()):
+            done = carry_over(case, archive)
+            if done:
+                print(done, file=out, flush=True)
     rows = study_figures(cases_dir, results / "study")
     print(study_markdown(rows), file=out)
     print(progress_table(cases_dir, scenes), file=out, flush=True)

@@ -73,7 +73,7 @@ import numpy as np
 from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import SESSION4_DEFAULTS, SESSION5_DEFAULTS, case_folder, prepare_case
-from postprocess.tables import read_table, write_table
+from postprocess.tables import read_table, typed_row, write_table
 from stability import check, healthy
 
 SCENE = "size"
@@ -394,22 +394,6 @@ def plot(rows: list[dict], path: Path, reference: str = REFERENCE) -> Path:
     return path
 
 
-def _typed(row: dict[str, str]) -> dict:
-    """A row read back from the CSV with its numbers and flags typed, its blanks left out."""
-    out: dict = {}
-    for key, text in row.items():
-        if text in ("True", "False"):
-            out[key] = text == "True"
-        elif text != "":
-            for kind in (int, float, str):
-                try:
-                    out[key] = kind(text)
-                    break
-                except ValueError:
-                    pass
-    return out
-
-
 def table(names: list[str], cases: dict[str, Path], window_start: float,
           reference: str = REFERENCE, archive: Path | None = None,
           previous: Path | None = None) -> list[dict]:
@@ -451,7 +435,7 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
             raise ValueError(f"--window-start {window_start} differs from the archived"
                              f" reference's ({ref.window_start}, {archive}): rerun the"
                              " reference or use its window")
-    earlier = {r["variant"]: _typed(r) for r in read_table(previous)} \
+    earlier = {r["variant"]: typed_row(r) for r in read_table(previous)} \
         if previous and previous.exists() else {}
     study_cost = (measured[STUDY]["wall_s_per_rev"] if STUDY in measured
                   else earlier[STUDY]["wall_s_per_rev"] if STUDY in earlier else None)

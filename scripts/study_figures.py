@@ -8,8 +8,8 @@ from 0 to alphaMax, real cell polygons):
 - ``fig4-5_density.png``: the density scene, 1760 and 3000 kg/m3 (Figs 4-5);
 - ``fig6-7_fill.png``: fill10, fill15, fill20 (rows), CaCO3 and Al2O3
   (columns) (Figs 6-7);
-- ``fig2-7_study.png``: all of them in one figure, a row per scene, the
-  first and the second solid in two columns (each panel names its grains).
+- ``fig2-7_study.png``: the three above in one figure, one above the other
+  (each panel names its grains).
 
 Table (``study_vs_ours.csv``, also printed as Markdown): per scene, what the
 study reports and what our run shows (``verdict``: mixed or segregated by
@@ -38,8 +38,8 @@ from pathlib import Path
 
 from postprocess.compare import montage
 from postprocess.io import CaseError, DrumCase
-from postprocess.mixing import final_indices, window_means
-from postprocess.tables import write_table
+from postprocess.mixing import FINAL_KEYS, final_indices, window_means
+from postprocess.tables import read_table, typed_row, write_table
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -49,8 +49,7 @@ FIGURES = {
     "fig4-5_density.png": ["density"],
     "fig6-7_fill.png": ["fill10", "fill15", "fill20"],
 }
-#: the study's Figures 2-7 in one figure: a row per scene, the first and the
-#: second solid in two columns
+#: the study's Figures 2-7 in one figure: the three above, stacked
 ALL_FIGURES = "fig2-7_study.png"
 
 #: what the study reports (seeds/003, section 3)
@@ -144,24 +143,67 @@ def _drawable(case_dir: Path) -> DrumCase | None:
         return None
 
 
+def stack_figures(paths: list[Path], out: Path) -> Path:
+    """One figure of the PNGs ``paths``, one above the other, each at its own aspect."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.image as mpimg
+    import matplotlib.pyplot as plt
+
+    images = [mpimg.imread(p) for p in paths]
+    width = max(im.shape[1] for im in images)
+    heights = [im.shape[0] * width / im.shape[1] for im in images]
+    fig, axes = plt.subplots(len(images), 1, figsize=(width / 100, sum(heights) / 100),
+                             gridspec_kw={"height_ratios": heights}, squeeze=False)
+    for ax, im in zip(axes[:, 0], images):
+        ax.imshow(im)
+        ax.axis("off")
+    fig.subplots_adjust(0, 0, 1, 1, hspace=0.02)
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return out
+
+
 def study_figures(cases_dir: Path, out: Path) -> list[dict]:
-    """Write the figures and the table; return the table's rows."""
+    """Write the figures and the table; return the table's rows.
+
+    A scene that ran elsewhere (its row of the existing table says so) but
+    has no case in ``cases_dir`` (a new checkout, and no archive restored
+    it) keeps its row, and a figure showing it is kept as it is rather than
+    drawn without it: what was measured elsewhere is not lost. The combined
+    figure stacks the three figures of the study's scenes as they are.
+    """
     out.mkdir(parents=True, exist_ok=True)
-    # each case opened once: its mesh serves its figure and the combined one
+    table = out / "study_vs_ours.csv"
+    earlier = {r["scene"]: typed_row(r) for r in read_table(table)} if table.exists() else {}
+    elsewhere = {s for s in STUDY if not (cases_dir / s / "scene.json").exists()
+                 and earlier.get(s, {}).get("run", "not run") != "not run"}
+    # each case opened once
     drawable = {s: _drawable(cases_dir / s) for scenes in FIGURES.values() for s in scenes}
     for figure, scenes in FIGURES.items():
+        kept = [s for s in scenes if s in elsewhere]
+        if kept and (out / figure).exists():
+            print(f"{figure}: kept as it is ({', '.join(kept)} ran elsewhere, not in"
+                  f" {cases_dir})")
+            continue
         cases = [drawable[s] for s in scenes if drawable[s]]
         if cases:
             print(montage(cases, out / figure, label_keys=["fill"] if len(scenes) > 1 else []))
         else:
             print(f"{figure}: none of {', '.join(scenes)} has run")
-    ran = [c for c in drawable.values() if c]
-    if ran:
-        print(montage(ran, out / ALL_FIGURES, label_keys=["name", "fill"], by_position=True))
-    rows = [{"scene": s, "study": STUDY[s], **_ours(cases_dir / s)} for s in STUDY]
-    for row in rows:
+    drawn = [out / f for f in FIGURES if (out / f).exists()]
+    if drawn:
+        print(stack_figures(drawn, out / ALL_FIGURES))
+    rows = []
+    for s in STUDY:
+        if s in elsewhere:
+            rows.append({**dict.fromkeys(FINAL_KEYS, math.nan), **earlier[s]})
+            continue
+        row = {"scene": s, "study": STUDY[s], **_ours(cases_dir / s)}
         row["ours"] = verdict(row)
-    write_table(out / "study_vs_ours.csv", rows)
+        rows.append(row)
+    write_table(table, rows)
     return rows
 
 

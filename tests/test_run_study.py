@@ -43,7 +43,7 @@ def test_a_stopped_study_resumes_and_summarises_every_scene(tmp_path):
     assert not (cases / "density" / "postProcessing" / "run_status.json").exists()
     # the stopped scene is packed for the next checkout, the unstarted not
     archive = tmp_path / "results" / "size" / "restart.tar.xz"
-    assert archive.exists() and "size: restart archive" in stdout
+    assert archive.exists() and "size: stopped; archive" in stdout
     assert not (tmp_path / "results" / "density" / "restart.tar.xz").exists()
     stopped_at = _status(cases / "size")["sim_time"]
 
@@ -56,7 +56,7 @@ def test_a_stopped_study_resumes_and_summarises_every_scene(tmp_path):
     # it went on from where it stopped (the packed progress log goes on too)
     log = (cases / "size" / "log.drum-case").read_text()
     assert f"from t = {stopped_at:g} s" in log and "from t = 0 s" in log
-    assert not archive.exists() and "size: finished; its restart archive" in stdout
+    assert "size: finished; archive" in stdout
     for scene in ("size", "density"):
         status = _status(cases / scene)
         assert status["stopped_because"] == "cap" and status["sim_time"] == pytest.approx(0.5)
@@ -74,6 +74,20 @@ def test_a_stopped_study_resumes_and_summarises_every_scene(tmp_path):
     stdout, _ = proc.communicate(timeout=300)
     assert proc.returncode == 0
     assert "size: finished before, not run again" in stdout and "running" not in stdout
+
+    # a checkout with no cases at all: both come back from their archives,
+    # finished, and the study's table and figures are made again from them
+    shutil.rmtree(cases)
+    (tmp_path / "results" / "study" / "fig2-7_study.png").unlink()
+    proc = _study(tmp_path)
+    stdout, stderr = proc.communicate(timeout=300)
+    assert proc.returncode == 0, stdout + stderr
+    assert "size: restored from" in stdout and "density: restored from" in stdout
+    assert "running" not in stdout
+    again = {r["scene"]: r for r in csv.DictReader(open(tmp_path / "results" / "study"
+                                                        / "study_vs_ours.csv"))}
+    assert again["size"] == rows["size"] and again["density"] == rows["density"]
+    assert (tmp_path / "results" / "study" / "fig2-7_study.png").stat().st_size > 0
 
 
 def test_an_archive_of_a_changed_scene_is_refused_by_name(tmp_path):

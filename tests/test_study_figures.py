@@ -81,3 +81,16 @@ def test_figures_and_table_from_what_has_run(tmp_path, coarse_case):
     assert rows["density"]["run"] == "not run" and math.isnan(rows["density"]["lacey"])
     table = list(csv.DictReader(open(out / "study_vs_ours.csv")))
     assert [r["scene"] for r in table] == ["size", "density", "fill10", "fill15", "fill20"]
+
+    # a checkout without the size case (it ran elsewhere): its row and its
+    # figure are kept as they were, the combined figure still made
+    fig = out / "fig2-3_size.png"
+    stamp = fig.stat().st_mtime_ns
+    shutil.rmtree(case)
+    (out / "fig2-7_study.png").unlink()
+    again = {r["scene"]: r for r in study_figures(cases, out)}
+    assert fig.stat().st_mtime_ns == stamp
+    assert (out / "fig2-7_study.png").stat().st_size > 10_000
+    kept = list(csv.DictReader(open(out / "study_vs_ours.csv")))
+    assert kept == table
+    assert again["size"]["lacey"] == pytest.approx(rows["size"]["lacey"])
