@@ -117,7 +117,7 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
                 print(done, file=out, flush=True)
     rows = study_figures(cases_dir, results / "study")
     print(study_markdown(rows), file=out)
-    print(progress_table(cases_dir, scenes), file=out, flush=True)
+    print(progress_table(cases_dir, scenes, results), file=out, flush=True)
     return errors
 
 

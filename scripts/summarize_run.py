@@ -85,6 +85,8 @@ def summarize(case: Path, out: Path) -> dict:
         "wall_seconds": wall,
         "wall_seconds_per_revolution": wall / sim * period if sim and sim > 0 else math.nan,
         "run_status": status.get("status", "unknown"),
+        # why a run to steady mixing ended: "steady" or "cap" (None otherwise)
+        "stopped_because": status.get("stopped_because"),
         "settings": {k: scene.get(k) for k in ("solver", "delta_t", "adjust_time_step", "max_co",
                                            "max_delta_t", "face_momentum", "friction_angle",
                                            "alpha_min_friction", "frictional_stress_model",

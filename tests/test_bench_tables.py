@@ -74,3 +74,27 @@ def test_scene_progress_rows(tmp_path):
     row = progress_row("size", tmp_path / "size")
     # 3000 wall s over 45 simulated s at 30 s a revolution; no velocities written
     assert row == "| size | 45.0 s | 1.50 | 2000 | interrupted | 0.988 at 1.50 rev | - |"
+
+
+def test_a_scene_that_ran_elsewhere_is_read_from_its_summary(tmp_path):
+    import json
+
+    from scene_progress import progress_row
+
+    results = tmp_path / "results"
+    (results / "size").mkdir(parents=True)
+    summary = {"simulated_time_s": 151.0, "revolutions": 5.03, "run_status": "interrupted",
+               "wall_seconds_per_revolution": 2380.4,
+               "passive_rotation_mean": {"small": 0.8381, "large": 0.8362},
+               "indices": {"steady_state_time_s": {"lacey": 30.0}}}
+    (results / "size" / "summary.json").write_text(json.dumps(summary))
+    (results / "size" / "indices.csv").write_text("time,revolutions,lacey\n151,5.03,0.9291\n")
+    # no case here: the summary's row; "steady" by the driver's test, as the
+    # summary predates its stopped_because
+    assert progress_row("size", tmp_path / "size", results) == (
+        "| size | 151.0 s | 5.03 | 2380 | steady (summary) | 0.929 at 5.03 rev"
+        " | small 0.838, large 0.836 (last-revolution mean) |")
+    summary.update(stopped_because="cap", indices={})
+    (results / "size" / "summary.json").write_text(json.dumps(summary))
+    assert "| cap (summary) |" in progress_row("size", tmp_path / "size", results)
+    assert "not started" in progress_row("density", tmp_path / "density", results)
