@@ -99,6 +99,7 @@ def profile(case: Path, sim_time: float, solver: str | None = None) -> list[dict
             raise SystemExit("bench_profile: the run wrote no profiling")
         rows = parse_profiling(max(written, key=lambda p: float(p.name)) / "uniform" / "profiling")
     run = next(r for r in rows if r["section"].startswith("time.run()"))
+    run["section"] = "time.run()"      # not the scratch folder's name after it
     steps = run["calls"]
     out = [{**r, "share": r["total_s"] / run["total_s"], "per_step_ms": 1e3 * r["total_s"] / steps}
            for r in rows if r["parent"] == run["id"] or _under(rows, r, run["id"])]

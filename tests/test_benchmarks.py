@@ -72,7 +72,7 @@ def test_bench_profile_times_the_solver_s_sections_without_touching_the_case(tmp
     assert main([str(case), "--sim-time", "0.02", "-o", str(out)]) == 0
     assert sorted(p.name for p in case.iterdir()) == before
     rows = {r["section"]: r for r in csv.DictReader(open(out))}
-    run = next(r for s, r in rows.items() if s.startswith("time.run() ") and "not in" not in s)
+    run = rows["time.run()"]
     assert float(run["share"]) == 1.0 and int(run["calls"]) > 1       # the steps
     pressure = rows["fvMatrix::solve.p_rgh"]
     assert 0 < float(pressure["share"]) < 1
