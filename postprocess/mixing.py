@@ -166,8 +166,13 @@ FINAL_KEYS = (*INDEX_COLUMNS, "steady_state_time_s", "tau_s")
 
 
 def _index_rows(case_path: Path) -> list[dict[str, float]]:
-    """The rows of a case's ``indices.csv`` as numbers (empty when not written)."""
-    path = Path(case_path) / "postProcessing" / "indices.csv"
+    """The rows of a case's ``indices.csv`` as numbers (empty when not written).
+
+    ``case_path`` is the case folder, or an ``indices.csv`` itself (a copy
+    in a run's summary).
+    """
+    path = Path(case_path)
+    path = path if path.suffix == ".csv" else path / "postProcessing" / "indices.csv"
     if not path.exists():
         return []
     with open(path, newline="") as fh:
@@ -205,6 +210,7 @@ def window_means(case_path: Path, start: float) -> dict[str, float]:
 
     NaN values (an index that could not be computed at a time) are left out;
     a column with none left, or a case without ``indices.csv``, is NaN.
+    ``case_path`` may also be an ``indices.csv`` itself.
     """
     window = [r for r in _index_rows(case_path) if r["time"] >= start - 1e-9]
     means = {}

@@ -118,6 +118,18 @@ def fill_effect(rows: list[dict]) -> str:
             f" over {', '.join(sorted(fills))}")
 
 
+def _last_revolution(summary_dir: Path, revolutions: float) -> dict:
+    """The last revolution's means from a summary's ``indices.csv`` (empty without one)."""
+    table = summary_dir / "indices.csv"
+    summary = summary_dir / "summary.json"
+    if not (table.exists() and summary.exists()) or not revolutions >= 1.0:
+        return {}
+    record = json.loads(summary.read_text())
+    period = record["simulated_time_s"] / record["revolutions"]
+    means = window_means(table, (revolutions - 1.0) * period)
+    return {k + LAST_REV: means[k] for k in means if k != "revolutions"}
+
+
 def _ours(case_dir: Path) -> dict:
     """Our run of a scene: its final indices (NaN until reported) and why it stopped."""
     status_path = case_dir / "postProcessing" / "run_status.json"
@@ -198,7 +210,10 @@ def study_figures(cases_dir: Path, out: Path) -> list[dict]:
     rows = []
     for s in STUDY:
         if s in elsewhere:
-            rows.append({**dict.fromkeys(FINAL_KEYS, math.nan), **earlier[s]})
+            row = {**dict.fromkeys(FINAL_KEYS, math.nan), **earlier[s]}
+            row.update(_last_revolution(out.parent / s, row["revolutions"]))
+            row["ours"] = verdict(row)
+            rows.append(row)
             continue
         row = {"scene": s, "study": STUDY[s], **_ours(cases_dir / s)}
         row["ours"] = verdict(row)

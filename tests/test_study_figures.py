@@ -56,6 +56,25 @@ def test_a_scene_past_a_revolution_gets_its_last_revolution_means(tmp_path):
     assert row["radial_segregation_last_rev"] == pytest.approx(-0.05)
 
 
+def test_a_summary_gives_the_last_revolution_means_of_a_scene_run_elsewhere(tmp_path):
+    import json
+
+    from study_figures import _last_revolution
+
+    summary = tmp_path / "size"
+    summary.mkdir()
+    (summary / "summary.json").write_text(json.dumps({"simulated_time_s": 60.0,
+                                                       "revolutions": 2.0}))
+    with open(summary / "indices.csv", "w") as fh:     # the copy summarize_run makes
+        fh.write("time,revolutions,lacey,poole,radial_segregation,depth_small,depth_large\n")
+        for t in range(0, 61):
+            fh.write(f"{t},{t / 30},{0.9 if t >= 30 else 1.0},0.1,-0.05,0.02,0.018\n")
+    means = _last_revolution(summary, 2.0)
+    assert means["lacey_last_rev"] == pytest.approx(0.9)
+    assert means["depth_small_last_rev"] == pytest.approx(0.02)
+    assert _last_revolution(summary, 0.5) == {} and _last_revolution(tmp_path / "x", 2.0) == {}
+
+
 @requires_openfoam
 @pytest.mark.openfoam
 def test_figures_and_table_from_what_has_run(tmp_path, coarse_case):
