@@ -26,6 +26,23 @@ def write_table(path: Path, rows: Iterable[dict[str, Any]],
     return path
 
 
+def merge_table(path: Path, rows: Iterable[dict[str, Any]], key: str,
+                order: Iterable[str] = ()) -> Path:
+    """Write ``rows`` to ``path``, keeping the rows already there that they do not replace.
+
+    A row replaces the existing one with the same ``key`` value; the others
+    are kept as they were (a call that ran some cases loses nothing of the
+    rest). Rows follow ``order`` (key values), then the rest as they came.
+    """
+    path = Path(path)
+    merged = {r[key]: r for r in (read_table(path) if path.exists() else [])}
+    merged.update({r[key]: r for r in rows})
+    rank = {k: i for i, k in enumerate(order)}
+    keys = list(merged)
+    return write_table(path, [merged[k] for k in sorted(
+        keys, key=lambda k: (rank.get(k, len(rank)), keys.index(k)))])
+
+
 def read_table(path: Path) -> list[dict[str, str]]:
     """The rows of a CSV written by :func:`write_table` (values as text)."""
     with open(path, newline="") as fh:

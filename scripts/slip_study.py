@@ -39,7 +39,7 @@ from cases.variants import case_folder, prepare_case
 from postprocess.bed import BedSampler
 from postprocess.io import CaseError, DrumCase
 from postprocess.report import measure
-from postprocess.tables import format_row, markdown_table, read_table, write_table
+from postprocess.tables import format_row, markdown_table, merge_table, read_table
 
 SCENE = "size"
 _OFF = {"solid_hindrance_coefficient": 0.0}
@@ -195,7 +195,9 @@ def main(argv: list[str] | None = None) -> int:
             continue
         rows.append(measure_variant(name, case, args.start))
         print(format_row(rows[-1], 4), flush=True)
-        write_table(args.output, rows)    # after every variant: a stopped call loses nothing
+        # after every variant, a stopped call losing nothing; the rows of
+        # variants this call does not run are kept
+        merge_table(args.output, rows, "variant", VARIANTS)
     return 1 if failed else 0
 
 

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from postprocess.tables import format_row, read_table, write_table
+from postprocess.tables import format_row, merge_table, read_table, write_table
 from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
@@ -213,12 +213,6 @@ def recheck(table: Path, workdir: Path, names: list[str]) -> int:
     return 0 if all(str(r["healthy"]) == "True" for r in rows) else 1
 
 
-def _in_table_order(rows: list[dict]) -> list[dict]:
-    """Rows in ``HARD_CASES``' order; cases it no longer names last, as they were."""
-    order = {name: k for k, name in enumerate(HARD_CASES)}
-    return sorted(rows, key=lambda r: order.get(r["case"], len(order)))
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sim-time", type=float, default=0.3)
@@ -249,14 +243,9 @@ def main(argv: list[str] | None = None) -> int:
         return recheck(args.output, args.workdir, args.only or [])
     names = [n for n in HARD_CASES if not args.only or n in args.only]
     done: dict[str, dict] = {}
-    # the table's rows of cases not run by this call (--only) are kept
-    others: list[dict] = []
-    if args.output and args.output.exists():
-        earlier = read_table(args.output)
-        others = [r for r in earlier if r["case"] not in names]
-        if args.workdir:
-            # an interrupted case resumes; finished and diverged ones are results
-            done = {r["case"]: r for r in earlier if r["status"] != "interrupted"}
+    if args.output and args.workdir and args.output.exists():
+        # an interrupted case resumes; finished and diverged ones are results
+        done = {r["case"]: r for r in read_table(args.output) if r["status"] != "interrupted"}
     rows = [done[n] for n in names if n in done]
     with tempfile.TemporaryDirectory(prefix="stability_") as tmp:
         workdir = args.workdir or Path(tmp)
@@ -270,7 +259,8 @@ def main(argv: list[str] | None = None) -> int:
             rows.append(row)
             print(format_row(row), flush=True)
             if args.output:  # after every case: a stopped call loses nothing
-                write_table(args.output, _in_table_order(rows + others))
+                # the table's rows of cases not run by this call (--only) are kept
+                merge_table(args.output, rows, "case", HARD_CASES)
             if row["status"] == "interrupted":  # asked to stop: not the next case either
                 print("stopped by a signal; run again to resume", file=sys.stderr)
                 return 2

@@ -98,3 +98,18 @@ def test_a_scene_that_ran_elsewhere_is_read_from_its_summary(tmp_path):
     (results / "size" / "summary.json").write_text(json.dumps(summary))
     assert "| cap (summary) |" in progress_row("size", tmp_path / "size", results)
     assert "not started" in progress_row("density", tmp_path / "density", results)
+
+
+def test_merge_table_replaces_by_key_and_keeps_the_rest_in_order(tmp_path):
+    from postprocess.tables import merge_table, read_table, write_table
+
+    path = write_table(tmp_path / "t.csv", [{"case": "b", "x": 1}, {"case": "z", "x": 2},
+                                             {"case": "a", "x": 3}])
+    merge_table(path, [{"case": "b", "x": 10}, {"case": "c", "x": 4}], "case",
+                order=["a", "b", "c"])
+    rows = read_table(path)
+    # the named order first, then the rest as they came; "b" replaced, "z" kept
+    assert [(r["case"], r["x"]) for r in rows] == [("a", "3"), ("b", "10"), ("c", "4"),
+                                                   ("z", "2")]
+    merge_table(tmp_path / "new.csv", [{"case": "q", "x": 0}], "case")
+    assert read_table(tmp_path / "new.csv") == [{"case": "q", "x": "0"}]
