@@ -165,7 +165,7 @@ def montage(cases: list[DrumCase], path: Path, time: float | None = None,
                                            if p in c.solid_phases))
     vmax = max(float(c.scene["alpha_max"]) for c in cases)
     fig, axes = plt.subplots(len(cases), len(columns),
-                             figsize=(3.4 * len(columns) + 1.2, 3.4 * len(cases)), squeeze=False)
+                             figsize=(3.4 * len(columns) + 1.2, 4.0 * len(cases)), squeeze=False)
     coll = None
     for row, case in zip(axes, cases):
         times = case.times()
