@@ -115,6 +115,10 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
             done = carry_over(case, archive)
             if done:
                 print(done, file=out, flush=True)
+                if not reached_end(case):
+                    # a stopped run's reports are brought up to date by the
+                    # packing, after its summary was written without them
+                    summarise(case)
     rows = study_figures(cases_dir, results / "study")
     print(study_markdown(rows), file=out)
     print(progress_table(cases_dir, scenes, results), file=out, flush=True)

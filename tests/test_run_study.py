@@ -44,6 +44,8 @@ def test_a_stopped_study_resumes_and_summarises_every_scene(tmp_path):
     # the stopped scene is packed for the next checkout, the unstarted not
     archive = tmp_path / "results" / "size" / "restart.tar.xz"
     assert archive.exists() and "size: stopped; archive" in stdout
+    # and summarised as far as it got (its reports made by the packing)
+    assert (tmp_path / "results" / "size" / "summary.json").exists()
     assert not (tmp_path / "results" / "density" / "restart.tar.xz").exists()
     stopped_at = _status(cases / "size")["sim_time"]
 
