@@ -118,16 +118,25 @@ def fill_effect(rows: list[dict]) -> str:
             f" over {', '.join(sorted(fills))}")
 
 
-def _last_revolution(summary_dir: Path, revolutions: float) -> dict:
-    """The last revolution's means from a summary's ``indices.csv`` (empty without one)."""
-    table = summary_dir / "indices.csv"
-    summary = summary_dir / "summary.json"
-    if not (table.exists() and summary.exists()) or not revolutions >= 1.0:
+def _last_revolution_means(table: Path, revolutions: float, period: float) -> dict:
+    """The means of an ``indices.csv`` (or a case's) over its last revolution, keyed ``*_last_rev``.
+
+    Empty before a revolution has run.
+    """
+    if not (math.isfinite(revolutions) and revolutions >= 1.0):
         return {}
-    record = json.loads(summary.read_text())
-    period = record["simulated_time_s"] / record["revolutions"]
     means = window_means(table, (revolutions - 1.0) * period)
     return {k + LAST_REV: means[k] for k in means if k != "revolutions"}
+
+
+def _last_revolution(summary_dir: Path, revolutions: float) -> dict:
+    """The last revolution's means from a summary's ``indices.csv`` (empty without one)."""
+    table, summary = summary_dir / "indices.csv", summary_dir / "summary.json"
+    if not (table.exists() and summary.exists()):
+        return {}
+    record = json.loads(summary.read_text())
+    return _last_revolution_means(table, revolutions,
+                                  record["simulated_time_s"] / record["revolutions"])
 
 
 def _ours(case_dir: Path) -> dict:
@@ -137,12 +146,9 @@ def _ours(case_dir: Path) -> dict:
     run = (status.get("stopped_because") or status.get("status", "unknown")
            if (case_dir / "postProcessing" / "indices.csv").exists() else "not run")
     values = {**final_indices(case_dir), "run": run}
-    # the means over the last revolution run, once a revolution has run
-    revs = values["revolutions"]
-    if math.isfinite(revs) and revs >= 1.0:
+    if (case_dir / "scene.json").exists():
         period = 60.0 / json.loads((case_dir / "scene.json").read_text())["rpm"]
-        means = window_means(case_dir, (revs - 1.0) * period)
-        values.update({k + LAST_REV: means[k] for k in means if k != "revolutions"})
+        values.update(_last_revolution_means(case_dir, values["revolutions"], period))
     return values
 
 
