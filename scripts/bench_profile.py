@@ -13,11 +13,17 @@ The case itself is not touched.
 Usage::
 
     python scripts/bench_profile.py CASE [--sim-time 2] [-o docs/results/profile.csv]
+    python scripts/bench_profile.py --grouped docs/results/profile.csv
+
+Besides every section, it prints the README's table: the sections grouped
+by what they compute (:data:`GROUPS`). ``--grouped CSV`` prints that table
+from a CSV written before, running nothing.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import re
 import shutil
 import subprocess
@@ -29,8 +35,23 @@ from foamlib import FoamFile
 
 from postprocess.tables import write_table
 
-#: the case's own files a run needs, besides its newest time
-SET_UP = ("system", "constant", "0", "scene.json")
+#: the case's own files a run needs, besides its newest time (it starts
+#: from that time, so 0/ is not among them)
+SET_UP = ("system", "constant", "scene.json")
+
+#: the README's groups: a title, and the pattern of the outermost sections
+#: it sums (a section's children are in its total, so only the outermost
+#: match). The granular-temperature solves are a part of the kinetic
+#: theory's own rows and are shown apart, not added to it.
+GROUPS: tuple[tuple[str, str], ...] = (
+    ("pressure (p_rgh, GAMG)", r"fvMatrix::solve\.p_rgh"),
+    ("kinetic theory (correct and pPrime)", r"\w*[kK]ineticTheory\w*::(correct|pPrime)"),
+    ("energy equations", r"fvMatrix::solve\.e\..*"),
+    ("solid-solid drag", r"solidSolid\w*::K"),
+    ("granular temperature solves (within the kinetic theory)", r"fvMatrix::solve\.Theta\..*"),
+    ("not in a profiled section: the phases' momentum and face-flux assembly, MULES,"
+     " the interfacial models", r"time\.run\(\) \(not in a section below\)"),
+)
 
 
 def _newest_whole(case: Path) -> Path:
@@ -121,12 +142,46 @@ def _under(rows: list[dict], row: dict, ancestor: int) -> bool:
     return False
 
 
+def grouped(rows: list[dict]) -> list[dict]:
+    """The sections summed by :data:`GROUPS`: ``group``, ``sections``, ``share``, ``per_step_ms``.
+
+    ``rows`` as :func:`profile` returns them or as read back from its CSV
+    (strings); a group no section matches is left out.
+    """
+    out = []
+    for title, pattern in GROUPS:
+        hits = [r for r in rows if re.fullmatch(pattern, r["section"])]
+        if hits:
+            out.append({"group": title, "sections": ", ".join(r["section"] for r in hits),
+                        "share": sum(float(r["share"]) for r in hits),
+                        "per_step_ms": sum(float(r["per_step_ms"]) for r in hits)})
+    return out
+
+
+def grouped_markdown(rows: list[dict]) -> str:
+    """The README's table of :func:`grouped`."""
+    lines = ["| section | share of the run | ms per step |", "|---|---|---|"]
+    lines += [f"| {g['group']} | {100 * g['share']:.1f} % | {g['per_step_ms']:.1f} |"
+              for g in grouped(rows)]
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("case", type=Path)
+    parser.add_argument("case", type=Path, nargs="?", help="the run case to profile")
     parser.add_argument("--sim-time", type=float, default=2.0, help="simulated seconds")
     parser.add_argument("-o", "--output", type=Path, help="write the sections as CSV")
+    parser.add_argument("--grouped", type=Path, metavar="CSV",
+                        help="print the grouped table of a CSV written before; run nothing")
     args = parser.parse_args(argv)
+    if args.grouped:
+        if not args.grouped.exists():
+            parser.error(f"parameter '--grouped': no such CSV {args.grouped}")
+        with open(args.grouped, newline="") as f:
+            print(grouped_markdown(list(csv.DictReader(f))))
+        return 0
+    if args.case is None:
+        parser.error("give the run CASE to profile, or --grouped CSV")
     if args.sim_time <= 0:
         parser.error(f"parameter '--sim-time' must be positive, got {args.sim_time}")
     rows = profile(args.case, args.sim_time)
@@ -138,6 +193,8 @@ def main(argv: list[str] | None = None) -> int:
     for r in rows:
         print(f"| {r['section']} | {r['calls']} | {r['total_s']:.2f} | {r['self_s']:.2f}"
               f" | {100 * r['share']:.1f} % | {r['per_step_ms']:.1f} |")
+    print()
+    print(grouped_markdown(rows))
     return 0
 
 

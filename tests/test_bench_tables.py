@@ -113,3 +113,31 @@ def test_merge_table_replaces_by_key_and_keeps_the_rest_in_order(tmp_path):
                                                    ("z", "2")]
     merge_table(tmp_path / "new.csv", [{"case": "q", "x": 0}], "case")
     assert read_table(tmp_path / "new.csv") == [{"case": "q", "x": "0"}]
+
+
+def test_profile_groups_sum_the_outermost_sections_only(tmp_path, capsys):
+    from bench_profile import grouped, main
+
+    # a nested pair: the linear solver is inside the matrix solve, and a
+    # granular-temperature solve inside the kinetic theory's correct
+    rows = [
+        {"section": "time.run()", "share": 1.0, "per_step_ms": 100.0},
+        {"section": "fvMatrix::solve.p_rgh", "share": 0.2, "per_step_ms": 20.0},
+        {"section": "lduMatrix::solver.p_rgh", "share": 0.19, "per_step_ms": 19.0},
+        {"section": "multiSolidKineticTheory::correct", "share": 0.05, "per_step_ms": 5.0},
+        {"section": "multiSolidKineticTheory::pPrime", "share": 0.04, "per_step_ms": 4.0},
+        {"section": "fvMatrix::solve.Theta.small", "share": 0.01, "per_step_ms": 1.0},
+        {"section": "fvMatrix::solve.e.air", "share": 0.03, "per_step_ms": 3.0},
+        {"section": "fvMatrix::solve.e.small", "share": 0.02, "per_step_ms": 2.0},
+        {"section": "time.run() (not in a section below)", "share": 0.66, "per_step_ms": 66.0},
+    ]
+    groups = {g["group"].split(" (")[0]: g for g in grouped(rows)}
+    assert groups["pressure"]["share"] == 0.2                      # not 0.39
+    assert abs(groups["kinetic theory"]["per_step_ms"] - 9.0) < 1e-12
+    assert abs(groups["energy equations"]["share"] - 0.05) < 1e-12
+    assert "solid-solid drag" not in groups                        # no such section
+    assert groups["granular temperature solves"]["sections"] == "fvMatrix::solve.Theta.small"
+    table = tmp_path / "profile.csv"
+    write_table(table, rows)
+    assert main(["--grouped", str(table)]) == 0
+    assert "| pressure (p_rgh, GAMG) | 20.0 % | 20.0 |" in capsys.readouterr().out

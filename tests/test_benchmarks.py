@@ -79,6 +79,8 @@ def test_bench_profile_times_the_solver_s_sections_without_touching_the_case(tmp
     # its own (unprofiled) time is a part of it
     own = float(rows["time.run() (not in a section below)"]["total_s"])
     assert 0 <= own <= float(run["total_s"])
-    assert "| fvMatrix::solve.p_rgh |" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "| fvMatrix::solve.p_rgh |" in out
+    assert "| pressure (p_rgh, GAMG) |" in out         # the README's grouped table
     with pytest.raises(SystemExit):
         main([str(case), "--sim-time", "0"])
