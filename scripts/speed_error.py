@@ -205,7 +205,7 @@ def measure(case: Path, window_start: float) -> dict:
     indices = list(csv.DictReader(open(case / "postProcessing" / "indices.csv")))
     last = indices[-1]
     row.update({
-        "horizon_s": float(last["time"]), "window": window,
+        "horizon_s": float(last["time"]), "window_start": window_start, "window": window,
         "lacey": float(last["lacey"]),
         "lacey_window": window_means(case, window_start)["lacey"],
         "centroid_small_mm": [1e3 * float(last["x_small"]), 1e3 * float(last["y_small"])],
@@ -413,14 +413,19 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
         status = case / "postProcessing" / "run_status.json"
         if not status.exists() or json.loads(status.read_text())["status"] == "running":
             continue
-        if (not cache.exists() or cache.stat().st_mtime < status.stat().st_mtime
-                or json.loads(cache.read_text()).get("version") != MEASURE_VERSION):
+        cached = json.loads(cache.read_text()) if cache.exists() else {}
+        # measured again when the run went on, the measures changed, or
+        # another averaging window is asked for
+        if (not cached or cache.stat().st_mtime < status.stat().st_mtime
+                or cached.get("version") != MEASURE_VERSION
+                or cached.get("window_start", window_start) != window_start):
             try:
                 m = measure(case, window_start)
             except (ValueError, RuntimeError, OSError) as err:  # e.g. diverged before a write
                 m = {"status": json.loads(status.read_text())["status"], "error": str(err),
                      "healthy": False,
-                     "wall_s_per_rev": math.nan, "version": MEASURE_VERSION}
+                     "wall_s_per_rev": math.nan, "version": MEASURE_VERSION,
+                     "window_start": window_start}
             cache.write_text(json.dumps(m, indent=1) + "\n")
         measured[name] = json.loads(cache.read_text())
     ref = None

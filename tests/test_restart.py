@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import subprocess
 import tarfile
 
@@ -55,7 +56,6 @@ def test_a_packed_run_resumes_elsewhere_with_its_earlier_rows(tmp_path):
             assert rows[t] == earlier[t]
     # the mass drift still refers to t = 0, and the run's totals go on
     assert abs(float(bed[0.5]["mass_drift_small"])) < 1e-6
-    import json
     status = json.loads((elsewhere / "postProcessing" / "run_status.json").read_text())
     assert status["sim_time"] == pytest.approx(0.5) and status["start_time"] == pytest.approx(0.3)
 

@@ -98,6 +98,14 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     # the archive holds one measuring window: another is refused, by name
     with pytest.raises(SystemExit, match="--window-start 0.04 differs"):
         speed_error.main([*again, "--window-start", "0.04", "--report-only"])
+    # where the reference's case is at hand, another window measures again
+    # (the cached measures of the first window are not reused)
+    cache = tmp_path / "work" / "fixed_dt_2e_3" / "postProcessing" / "speed_error.json"
+    assert json.loads(cache.read_text())["window_start"] == 0.02
+    assert speed_error.main([*argv[:4], "--window-start", "0.04", *argv[6:],
+                             "--report-only"]) == 0
+    assert json.loads(cache.read_text())["window_start"] == 0.04
+    assert json.loads(cache.read_text())["window"] == pytest.approx([0.04, 0.06])
 
 
 STOPPED_STUDY = """
