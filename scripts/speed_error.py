@@ -400,7 +400,8 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
     """One row per variant, in ``VARIANTS``' order (measures cached in each case).
 
     A variant measured in ``cases`` gets a fresh row; one that is not (not
-    run here, or still running) keeps its row of the ``previous`` table, so
+    run here, still running, or stopped part-way where the ``previous``
+    table has it finished) keeps its row of the ``previous`` table, so
     that a study resumed in a new work folder loses nothing it measured
     before. The errors are against the reference measured in ``cases``,
     whose archive is then (re)written to ``archive``, or else against the
@@ -446,7 +447,11 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
                   else earlier[STUDY]["wall_s_per_rev"] if STUDY in earlier else None)
     rows = []
     for name in VARIANTS:
-        if name not in measured:
+        # a rerun stopped part-way (a resume is pending) does not replace
+        # the finished row it is rerunning
+        rerun_pending = (name in measured and measured[name]["status"] == "interrupted"
+                         and earlier.get(name, {}).get("status") == "finished")
+        if name not in measured or rerun_pending:
             if name in earlier:
                 rows.append(earlier[name])
             continue

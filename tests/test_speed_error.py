@@ -24,6 +24,33 @@ def test_pareto_front_keeps_only_undominated_variants():
     assert speed_error.pareto(rows) == {"cheap, bad", "dear, good", "middle"}
 
 
+def test_a_rerun_stopped_part_way_keeps_the_finished_row_it_reruns(tmp_path):
+    """An interrupted rerun (a resume pending) does not replace a finished row; a failure does."""
+    from postprocess.tables import write_table
+
+    name = "maxCo 0.5"
+    case = tmp_path / "work" / "maxCo_0_5"
+    (case / "postProcessing").mkdir(parents=True)
+    earlier = {"variant": name, "status": "finished", "wall_s_per_rev": 4153.0,
+               "map_l1_rel": 0.028}
+    previous = tmp_path / "table.csv"
+    write_table(previous, [earlier])
+
+    def rerun(status: str) -> dict:
+        (case / "postProcessing" / "run_status.json").write_text(json.dumps({"status": status}))
+        # the measures the run left (cached, so that no case is read here)
+        (case / "postProcessing" / "speed_error.json").write_text(json.dumps(
+            {"status": status, "healthy": status != "diverged", "wall_s_per_rev": 9.0,
+             "version": speed_error.MEASURE_VERSION, "window_start": 4.0}))
+        rows = speed_error.table([name], {name: case}, 4.0, previous=previous)
+        return next(r for r in rows if r["variant"] == name)
+
+    kept = rerun("interrupted")
+    assert kept["status"] == "finished" and kept["wall_s_per_rev"] == 4153.0
+    failed = rerun("diverged")
+    assert failed["status"] == "diverged" and failed["wall_s_per_rev"] == 9.0
+
+
 def test_variants_change_the_named_defaults_only():
     """--defaults session4 pins that session's scene defaults under every variant."""
     from cases.scene import load_scene
