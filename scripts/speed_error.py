@@ -65,6 +65,7 @@ import os
 import signal
 import sys
 from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -429,6 +430,10 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
                      "window_start": window_start}
             cache.write_text(json.dumps(m, indent=1) + "\n")
         measured[name] = json.loads(cache.read_text())
+        # the day the run last wrote its status: wall times measured on
+        # other days (other loads of the machine) are not comparable
+        measured[name]["measured_on"] = datetime.fromtimestamp(
+            status.stat().st_mtime).date().isoformat()
     ref = None
     live = measured.get(reference)
     if live is not None and live["status"] == "finished" and "error" not in live:
@@ -480,14 +485,14 @@ def markdown(table: Path) -> str:
     return markdown_table(
         ["variant", "cells", "wall s / rev", "speed-up over the study's dt", "Lacey error (window)",
          "Lacey error (horizon)", "map L1 (window)", "angle error [deg]",
-         "active layer error [mm]", "healthy", "within tolerance"],
+         "active layer error [mm]", "healthy", "within tolerance", "measured on"],
         [[r["variant"], r["cells"], _number(r["wall_s_per_rev"], ".0f"),
           _number(r.get("speed_up_vs_study", ""), ".1f"),
           _number(r.get("lacey_window_error", ""), ".3f"),
           _number(r.get("lacey_error", ""), ".3f"), _number(r.get("map_l1_rel", ""), ".3f"),
           _number(r.get("angle_error_deg", ""), ".2f"),
           _number(r.get("active_layer_error_mm", ""), ".2f"), r.get("healthy", ""),
-          r.get("within_tolerance", "")] for r in rows])
+          r.get("within_tolerance", ""), r.get("measured_on", "") or "-"] for r in rows])
 
 
 def main(argv: list[str] | None = None) -> int:

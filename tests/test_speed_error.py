@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import datetime
 import json
 import math
 import sys
@@ -99,6 +100,10 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     # the README's table from the CSV: one row per variant, "-" where unmeasured
     table = speed_error.markdown(out).splitlines()
     assert len(table) == 2 + 3 and table[0].startswith("| variant | cells | wall s / rev |")
+    # each measured row says the day it ran: wall times of other days are not comparable
+    assert table[0].endswith("| measured on |")
+    ran = datetime.date.fromisoformat(ref["measured_on"])
+    assert abs((datetime.date.today() - ran).days) <= 1
     broken_row = next(line for line in table if line.startswith("| unknown scheme |"))
     assert "| - |" in broken_row
     # run again: nothing is re-run, the table is the same
