@@ -142,6 +142,20 @@ def rows_not_on_disk(table: Path, on_disk: list[float]) -> list[dict[str, str]]:
     return [r for r in rows if not on(float(r["time"])) and float(r["time"]) < newest]
 
 
+def on_write_grid(times: list[float], interval: float | None) -> list[float]:
+    """The ``times`` that are whole multiples of the write ``interval``.
+
+    A run stopped by a signal writes the time it stopped at, off the grid
+    of its regular writes; after it resumes, that time sits among the
+    regular ones. Averages over a window, and comparisons of two runs'
+    windows, take the regular times alone. ``interval`` None (or not
+    positive) keeps every time.
+    """
+    if not interval or interval <= 0:
+        return list(times)
+    return [t for t in times if abs(t / interval - round(t / interval)) <= 1e-6 * max(1.0, t / interval)]
+
+
 def live_driver_pid(case: Path | str) -> int | None:
     """The process of a live ``drum-case run`` of a case, else None.
 

@@ -205,14 +205,21 @@ def final_indices(case_path: Path) -> dict[str, float]:
     return values
 
 
-def window_means(case_path: Path, start: float) -> dict[str, float]:
+def window_means(case_path: Path, start: float,
+                 interval: float | None = None) -> dict[str, float]:
     """Each column of :data:`INDEX_COLUMNS` averaged over the written times from ``start``.
 
     NaN values (an index that could not be computed at a time) are left out;
     a column with none left, or a case without ``indices.csv``, is NaN.
-    ``case_path`` may also be an ``indices.csv`` itself.
+    ``case_path`` may also be an ``indices.csv`` itself. With ``interval``,
+    only the times on that write grid count (:func:`postprocess.io.on_write_grid`:
+    not the off-grid time a stopped run wrote).
     """
-    window = [r for r in _index_rows(case_path) if r["time"] >= start - 1e-9]
+    from postprocess.io import on_write_grid
+
+    rows = [r for r in _index_rows(case_path) if r["time"] >= start - 1e-9]
+    regular = set(on_write_grid([r["time"] for r in rows], interval))
+    window = [r for r in rows if r["time"] in regular]
     means = {}
     for k in INDEX_COLUMNS:
         values = [r[k] for r in window if math.isfinite(r[k])]

@@ -136,7 +136,7 @@ DEFAULTS: dict[str, dict] = {
 OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),
            "session4": (Path("run/speed_error"), Path("docs/results/speed_error_session4.csv"))}
 #: bump when measure() changes: cached measures of another version are redone
-MEASURE_VERSION = 5
+MEASURE_VERSION = 6
 LACEY_TOL = 0.02
 MAP_TOL = 0.05
 
@@ -178,7 +178,7 @@ def _run(args: tuple[str, str, float]) -> tuple[str, int | None]:
 def measure(case: Path, window_start: float) -> dict:
     """Costs, health and the compared quantities of one run variant."""
     from postprocess.bed import BedSampler
-    from postprocess.io import DrumCase
+    from postprocess.io import DrumCase, on_write_grid
     from postprocess.mixing import mixing_report, window_means
     from postprocess.report import measure as bed_measure
 
@@ -195,8 +195,10 @@ def measure(case: Path, window_start: float) -> dict:
     health = check(case)
     row.update({k: health[k] for k in ("nan", "max_solids", "mass_drift", "theta_max")})
     row["healthy"] = status["status"] in ("finished", "interrupted") and healthy(health)
-    times = c.times()
-    window = [t for t in times if t >= window_start - 1e-9]
+    # the regular writes alone: a stop and resume writes an off-grid time,
+    # which neither the other runs' windows nor their means have
+    interval = c.scene.get("write_interval")
+    window = on_write_grid([t for t in c.times() if t >= window_start - 1e-9], interval)
     sampler = BedSampler(c.mesh.centres, c.scene["drum_diameter"] / 2)
     beds = [bed_measure(c, sampler, t)[0] for t in window]
     angles = np.array([b.angle_deg for b in beds])
@@ -208,7 +210,7 @@ def measure(case: Path, window_start: float) -> dict:
     row.update({
         "horizon_s": float(last["time"]), "window_start": window_start, "window": window,
         "lacey": float(last["lacey"]),
-        "lacey_window": window_means(case, window_start)["lacey"],
+        "lacey_window": window_means(case, window_start, interval)["lacey"],
         "centroid_small_mm": [1e3 * float(last["x_small"]), 1e3 * float(last["y_small"])],
         "angle_deg": float(np.nanmean(angles)) if n_angles else math.nan,
         "angle_se_deg": float(np.nanstd(angles) / math.sqrt(n_angles)) if n_angles > 1

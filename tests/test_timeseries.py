@@ -75,3 +75,25 @@ def test_running_mean_is_the_trailing_window_s():
     m = running_mean(t, t, 3.0)
     assert np.isnan(m[:3]).all()
     assert m[3:] == pytest.approx(t[3:] - 1.0)     # mean of t-2, t-1, t
+
+
+def test_window_means_leave_out_the_time_a_stopped_run_wrote_off_its_write_grid(tmp_path):
+    """A stop at 7.355556 s and a resume: that time is not one of the regular writes."""
+    import csv
+
+    from postprocess.io import on_write_grid
+    from postprocess.mixing import INDEX_COLUMNS, window_means
+
+    times = [6.75, 7.0, 7.25, 7.355556, 7.5, 10.0]
+    assert on_write_grid(times, 0.25) == [6.75, 7.0, 7.25, 7.5, 10.0]
+    assert on_write_grid(times, None) == times
+    assert on_write_grid([1e-3 * k for k in range(1, 2001)], 1e-3) == \
+        [1e-3 * k for k in range(1, 2001)]           # no rounding loss on a long grid
+    table = tmp_path / "indices.csv"
+    with open(table, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=["time", *INDEX_COLUMNS])
+        w.writeheader()
+        for t in times:
+            w.writerow({"time": t, **{k: (0.0 if t == 7.355556 else 1.0) for k in INDEX_COLUMNS}})
+    assert window_means(table, 7.0, 0.25)["lacey"] == 1.0
+    assert window_means(table, 7.0)["lacey"] == pytest.approx(4 / 5)   # every written time
