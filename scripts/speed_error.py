@@ -450,8 +450,10 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
                              " reference or use its window")
     earlier = {r["variant"]: typed_row(r) for r in read_table(previous)} \
         if previous and previous.exists() else {}
-    study_cost = (measured[STUDY]["wall_s_per_rev"] if STUDY in measured
-                  else earlier[STUDY]["wall_s_per_rev"] if STUDY in earlier else None)
+    # the speed-up is over the study's setting run the same day: this
+    # machine's wall times differ between days by up to a factor of 2
+    study = (measured[STUDY] if measured.get(STUDY, {}).get("status") == "finished"
+             else earlier.get(STUDY))
     rows = []
     for name in VARIANTS:
         # a rerun stopped part-way (a resume is pending) does not replace
@@ -469,8 +471,10 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
             row.update(errors(cases[name], m, ref))
             row["within_tolerance"] = (row["healthy"] and row["lacey_window_error"] <= LACEY_TOL
                                        and row["map_l1_rel"] <= MAP_TOL)
-        if study_cost is not None and "error" not in m:
-            row["speed_up_vs_study"] = study_cost / m["wall_s_per_rev"]
+        if study is not None and "error" not in m:
+            same_day = study.get("measured_on") == m["measured_on"]
+            row["speed_up_vs_study"] = (study["wall_s_per_rev"] / m["wall_s_per_rev"]
+                                        if same_day else math.nan)
         rows.append(row)
     return rows
 

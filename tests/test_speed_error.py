@@ -52,6 +52,29 @@ def test_a_rerun_stopped_part_way_keeps_the_finished_row_it_reruns(tmp_path):
     assert failed["status"] == "diverged" and failed["wall_s_per_rev"] == 9.0
 
 
+def test_the_speed_up_is_over_the_study_s_setting_run_the_same_day(tmp_path):
+    from postprocess.tables import write_table
+
+    name = "maxCo 0.5"
+    case = tmp_path / "work" / "maxCo_0_5"
+    (case / "postProcessing").mkdir(parents=True)
+    (case / "postProcessing" / "run_status.json").write_text(json.dumps({"status": "finished"}))
+    (case / "postProcessing" / "speed_error.json").write_text(json.dumps(
+        {"status": "finished", "healthy": True, "wall_s_per_rev": 1000.0,
+         "version": speed_error.MEASURE_VERSION, "window_start": 4.0}))
+    previous = tmp_path / "table.csv"
+    today = datetime.date.today().isoformat()
+
+    def speed_up(study_day: str) -> float:
+        write_table(previous, [{"variant": speed_error.STUDY, "status": "finished",
+                                "wall_s_per_rev": 4000.0, "measured_on": study_day}])
+        rows = speed_error.table([name], {name: case}, 4.0, previous=previous)
+        return next(r for r in rows if r["variant"] == name)["speed_up_vs_study"]
+
+    assert speed_up(today) == 4.0
+    assert math.isnan(speed_up("2026-01-01"))     # another day's wall time: not compared
+
+
 def test_variants_change_the_named_defaults_only():
     """--defaults session4 pins that session's scene defaults under every variant."""
     from cases.scene import load_scene
