@@ -489,10 +489,12 @@ def markdown(table: Path) -> str:
 
     rows = read_table(table)
     return markdown_table(
-        ["variant", "cells", "wall s / rev", "speed-up over the study's dt", "Lacey error (window)",
+        ["variant", "cells", "wall s / rev", "peak memory [MB]", "speed-up over the study's dt",
+         "Lacey error (window)",
          "Lacey error (horizon)", "map L1 (window)", "angle error [deg]",
          "active layer error [mm]", "healthy", "within tolerance", "measured on"],
         [[r["variant"], r["cells"], _number(r["wall_s_per_rev"], ".0f"),
+          _number(r.get("peak_memory_mb", ""), ".0f"),
           _number(r.get("speed_up_vs_study", ""), ".1f"),
           _number(r.get("lacey_window_error", ""), ".3f"),
           _number(r.get("lacey_error", ""), ".3f"), _number(r.get("map_l1_rel", ""), ".3f"),

@@ -122,7 +122,8 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     assert out.with_suffix(".png").stat().st_size > 0
     # the README's table from the CSV: one row per variant, "-" where unmeasured
     table = speed_error.markdown(out).splitlines()
-    assert len(table) == 2 + 3 and table[0].startswith("| variant | cells | wall s / rev |")
+    assert len(table) == 2 + 3
+    assert table[0].startswith("| variant | cells | wall s / rev | peak memory [MB] |")
     # each measured row says the day it ran: wall times of other days are not comparable
     assert table[0].endswith("| measured on |")
     ran = datetime.date.fromisoformat(ref["measured_on"])
