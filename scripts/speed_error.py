@@ -103,6 +103,8 @@ VARIANTS: dict[str, dict] = {
     "1 outer corrector, maxCo 2, maxDeltaT 2e-2": {"n_outer_correctors": 1, "max_co": 2.0,
                                                    "max_delta_t": 2e-2},
     "2 outer correctors": {"n_outer_correctors": 2},
+    # the pressure correctors within each outer corrector (the default is 1)
+    "2 pressure correctors": {"n_correctors": 2},
     "upwind": {"alpha_scheme": "upwind", "u_scheme": "upwind",
                "theta_scheme": "upwind"},
     "maxCo 0.5": {"max_co": 0.5},
