@@ -105,6 +105,7 @@ VARIANTS: dict[str, dict] = {
     "2 outer correctors": {"n_outer_correctors": 2},
     # the pressure correctors within each outer corrector (the default is 1)
     "2 pressure correctors": {"n_correctors": 2},
+    "2 pressure correctors, maxDeltaT 1e-2": {"n_correctors": 2, "max_delta_t": 1e-2},
     "upwind": {"alpha_scheme": "upwind", "u_scheme": "upwind",
                "theta_scheme": "upwind"},
     "maxCo 0.5": {"max_co": 0.5},
