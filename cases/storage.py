@@ -49,10 +49,6 @@ def _time_folders(case: Path) -> list[tuple[float, Path]]:
     return sorted(out)
 
 
-def _on_grid(t: float, every: float) -> bool:
-    return abs(t / every - round(t / every)) < 1e-6
-
-
 def thin_written_times(case: Path, whole_every: float, recent: float, keep_latest: int = 2,
                        keep: tuple[str, ...] = THIN_KEEP) -> ThinReport:
     """Delete all fields but ``keep`` from the times not kept whole (see above).
@@ -70,7 +66,7 @@ def thin_written_times(case: Path, whole_every: float, recent: float, keep_lates
     keep : tuple of str
         Patterns (fnmatch) of the fields a thinned time keeps.
     """
-    from postprocess.io import DrumCase
+    from postprocess.io import DrumCase, on_grid
 
     if DrumCase(case).is_running():
         raise RuntimeError(f"{case} is running: its times are not thinned")
@@ -79,7 +75,7 @@ def thin_written_times(case: Path, whole_every: float, recent: float, keep_lates
         return ThinReport(0, 0, 0)
     newest = folders[-1][0]
     whole = {d for t, d in folders[-keep_latest:]}
-    whole |= {d for t, d in folders if _on_grid(t, whole_every) or t >= newest - recent - 1e-9}
+    whole |= {d for t, d in folders if on_grid(t, whole_every) or t >= newest - recent - 1e-9}
     thinned = freed = 0
     for t, d in folders:
         if d in whole:

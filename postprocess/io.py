@@ -153,7 +153,12 @@ def on_write_grid(times: list[float], interval: float | None) -> list[float]:
     """
     if not interval or interval <= 0:
         return list(times)
-    return [t for t in times if abs(t / interval - round(t / interval)) <= 1e-6 * max(1.0, t / interval)]
+    return [t for t in times if on_grid(t, interval)]
+
+
+def on_grid(t: float, every: float) -> bool:
+    """Whether ``t`` is a whole multiple of ``every`` (to round-off of the count)."""
+    return abs(t / every - round(t / every)) <= 1e-6 * max(1.0, t / every)
 
 
 def live_driver_pid(case: Path | str) -> int | None:

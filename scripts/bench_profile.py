@@ -23,7 +23,7 @@ from a CSV written before, running nothing.
 from __future__ import annotations
 
 import argparse
-import csv
+import json
 import re
 import shutil
 import subprocess
@@ -33,7 +33,7 @@ from pathlib import Path
 
 from foamlib import FoamFile
 
-from postprocess.tables import write_table
+from postprocess.tables import read_table, write_table
 
 #: the case's own files a run needs, besides its newest time (it starts
 #: from that time, so 0/ is not among them)
@@ -88,8 +88,6 @@ def profile(case: Path, sim_time: float, solver: str | None = None) -> list[dict
     Rows as :func:`parse_profiling`, with ``share`` of the run's ``time.run()``
     and a row for the run's own unprofiled time.
     """
-    import json
-
     case = Path(case)
     start = _newest_whole(case)
     solver = solver or json.loads((case / "scene.json").read_text())["solver"]
@@ -177,8 +175,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.grouped:
         if not args.grouped.exists():
             parser.error(f"parameter '--grouped': no such CSV {args.grouped}")
-        with open(args.grouped, newline="") as f:
-            print(grouped_markdown(list(csv.DictReader(f))))
+        print(grouped_markdown(read_table(args.grouped)))
         return 0
     if args.case is None:
         parser.error("give the run CASE to profile, or --grouped CSV")

@@ -427,14 +427,14 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
                 or cached.get("version") != MEASURE_VERSION
                 or cached.get("window_start", window_start) != window_start):
             try:
-                m = measure(case, window_start)
+                cached = measure(case, window_start)
             except (ValueError, RuntimeError, OSError) as err:  # e.g. diverged before a write
-                m = {"status": json.loads(status.read_text())["status"], "error": str(err),
-                     "healthy": False,
-                     "wall_s_per_rev": math.nan, "version": MEASURE_VERSION,
-                     "window_start": window_start}
-            cache.write_text(json.dumps(m, indent=1) + "\n")
-        measured[name] = json.loads(cache.read_text())
+                cached = {"status": json.loads(status.read_text())["status"], "error": str(err),
+                          "healthy": False,
+                          "wall_s_per_rev": math.nan, "version": MEASURE_VERSION,
+                          "window_start": window_start}
+            cache.write_text(json.dumps(cached, indent=1) + "\n")
+        measured[name] = cached
         # the day the run last wrote its status: wall times measured on
         # other days (other loads of the machine) are not comparable
         measured[name]["measured_on"] = datetime.fromtimestamp(

@@ -25,24 +25,29 @@ def test_pareto_front_keeps_only_undominated_variants():
     assert speed_error.pareto(rows) == {"cheap, bad", "dear, good", "middle"}
 
 
+def _measured_case(case, status: str, wall_s_per_rev: float):
+    """A variant's folder with the run status and cached measures a run leaves (no fields)."""
+    (case / "postProcessing").mkdir(parents=True, exist_ok=True)
+    (case / "postProcessing" / "run_status.json").write_text(json.dumps({"status": status}))
+    # cached, so that table() reads no case
+    (case / "postProcessing" / "speed_error.json").write_text(json.dumps(
+        {"status": status, "healthy": status != "diverged", "wall_s_per_rev": wall_s_per_rev,
+         "version": speed_error.MEASURE_VERSION, "window_start": 4.0}))
+    return case
+
+
 def test_a_rerun_stopped_part_way_keeps_the_finished_row_it_reruns(tmp_path):
     """An interrupted rerun (a resume pending) does not replace a finished row; a failure does."""
     from postprocess.tables import write_table
 
     name = "maxCo 0.5"
-    case = tmp_path / "work" / "maxCo_0_5"
-    (case / "postProcessing").mkdir(parents=True)
     earlier = {"variant": name, "status": "finished", "wall_s_per_rev": 4153.0,
                "map_l1_rel": 0.028}
     previous = tmp_path / "table.csv"
     write_table(previous, [earlier])
 
     def rerun(status: str) -> dict:
-        (case / "postProcessing" / "run_status.json").write_text(json.dumps({"status": status}))
-        # the measures the run left (cached, so that no case is read here)
-        (case / "postProcessing" / "speed_error.json").write_text(json.dumps(
-            {"status": status, "healthy": status != "diverged", "wall_s_per_rev": 9.0,
-             "version": speed_error.MEASURE_VERSION, "window_start": 4.0}))
+        case = _measured_case(tmp_path / "work" / "maxCo_0_5", status, 9.0)
         rows = speed_error.table([name], {name: case}, 4.0, previous=previous)
         return next(r for r in rows if r["variant"] == name)
 
@@ -56,12 +61,7 @@ def test_the_speed_up_is_over_the_study_s_setting_run_the_same_day(tmp_path):
     from postprocess.tables import write_table
 
     name = "maxCo 0.5"
-    case = tmp_path / "work" / "maxCo_0_5"
-    (case / "postProcessing").mkdir(parents=True)
-    (case / "postProcessing" / "run_status.json").write_text(json.dumps({"status": "finished"}))
-    (case / "postProcessing" / "speed_error.json").write_text(json.dumps(
-        {"status": "finished", "healthy": True, "wall_s_per_rev": 1000.0,
-         "version": speed_error.MEASURE_VERSION, "window_start": 4.0}))
+    case = _measured_case(tmp_path / "work" / "maxCo_0_5", "finished", 1000.0)
     previous = tmp_path / "table.csv"
     today = datetime.date.today().isoformat()
 

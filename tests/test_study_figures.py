@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import math
 import shutil
 
@@ -38,8 +39,6 @@ def test_verdict_names_the_state_and_the_side_with_their_numbers():
 
 
 def test_a_scene_past_a_revolution_gets_its_last_revolution_means(tmp_path):
-    import json
-
     from study_figures import _ours
 
     case = tmp_path / "fill15"
@@ -57,8 +56,6 @@ def test_a_scene_past_a_revolution_gets_its_last_revolution_means(tmp_path):
 
 
 def test_a_summary_gives_the_last_revolution_means_of_a_scene_run_elsewhere(tmp_path):
-    import json
-
     from study_figures import _last_revolution
 
     summary = tmp_path / "size"

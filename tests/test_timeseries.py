@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import math
 
 import numpy as np
@@ -79,8 +80,6 @@ def test_running_mean_is_the_trailing_window_s():
 
 def test_window_means_leave_out_the_time_a_stopped_run_wrote_off_its_write_grid(tmp_path):
     """A stop at 7.355556 s and a resume: that time is not one of the regular writes."""
-    import csv
-
     from postprocess.io import on_write_grid
     from postprocess.mixing import INDEX_COLUMNS, window_means
 
