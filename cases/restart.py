@@ -77,8 +77,13 @@ def _no_images(member: tarfile.TarInfo) -> tarfile.TarInfo | None:
     return None if member.name.endswith(".png") else member
 
 
-def pack(case: Path, archive: Path) -> Path:
+def pack(case: Path, archive: Path, thinned_from: float | None = None) -> Path:
     """Write ``case``'s restart archive to ``archive`` (a ``.tar.xz``).
+
+    With ``thinned_from`` [s], the written times from then on before the
+    newest go in too, thinned to their solids fractions
+    (:data:`cases.storage.THIN_KEEP`): what a window mean of the maps needs
+    (``scripts/speed_error.py``) when its run stops inside the window.
 
     Raises
     ------
@@ -114,8 +119,25 @@ def pack(case: Path, archive: Path) -> Path:
                 tar.add(case / name, arcname=name, filter=_no_images)
         if newest is not None:
             tar.add(newest, arcname=newest.name)
+            if thinned_from is not None:
+                _add_thinned(tar, case, thinned_from, float(newest.name))
     partial.replace(archive)        # never a half-written archive under the real name
     return archive
+
+
+def _add_thinned(tar: tarfile.TarFile, case: Path, start: float, newest: float) -> None:
+    """Add the times in [``start``, ``newest``) with only their solids fractions."""
+    import fnmatch
+
+    from cases.run import _time_folder
+    from cases.storage import THIN_KEEP
+
+    for t in written_times(case):
+        if start - 1e-9 <= t < newest - 1e-9 and t > 0:
+            folder = _time_folder(case, t)
+            for field in sorted(folder.iterdir()):
+                if field.is_file() and any(fnmatch.fnmatch(field.name, k) for k in THIN_KEEP):
+                    tar.add(field, arcname=f"{folder.name}/{field.name}")
 
 
 def restore(archive: Path, case: Path) -> float:
@@ -169,7 +191,7 @@ def restore_scene(archive: Path, case: Path, scene) -> float:
     return restore(archive, case)
 
 
-def carry_over(case: Path, archive: Path) -> str | None:
+def carry_over(case: Path, archive: Path, thinned_from: float | None = None) -> str | None:
     """After a run: pack the case into ``archive`` if it stopped or reached its end.
 
     A stopped run's archive lets another checkout resume it; a finished
@@ -180,7 +202,7 @@ def carry_over(case: Path, archive: Path) -> str | None:
     """
     if not (reached_end(case) or last_run(case).get("status") == "interrupted"):
         return None
-    archive = pack(case, archive)
+    archive = pack(case, archive, thinned_from)
     state = "finished" if reached_end(case) else "stopped"
     return (f"{Path(case).name}: {state}; archive {archive} ({archive.stat().st_size / 1e6:.1f}"
             " MB): commit it to resume or redraw elsewhere")

@@ -135,11 +135,13 @@ def rows_not_on_disk(table: Path, on_disk: list[float]) -> list[dict[str, str]]:
     with open(table, newline="") as fh:
         rows = list(csv.DictReader(fh))
     newest = max(on_disk)
+    return [r for r in rows if not on_times(float(r["time"]), on_disk)
+            and float(r["time"]) < newest]
 
-    def on(t: float) -> bool:    # the CSVs round times to 8-10 significant digits
-        return any(abs(t - d) <= 1e-6 * max(1.0, abs(d)) for d in on_disk)
 
-    return [r for r in rows if not on(float(r["time"])) and float(r["time"]) < newest]
+def on_times(t: float, times: list[float]) -> bool:
+    """Whether ``t`` is one of ``times`` (the CSVs round times to 8-10 significant digits)."""
+    return any(abs(t - d) <= 1e-6 * max(1.0, abs(d)) for d in times)
 
 
 def on_write_grid(times: list[float], interval: float | None) -> list[float]:
@@ -250,6 +252,10 @@ class DrumCase:
         if time not in names:
             raise CaseError(f"{self.path}: no written time {time:g}")
         return self.path / names[time]
+
+    def has_field(self, name: str, time: float) -> bool:
+        """Whether the written ``time`` holds the field ``name`` (a thinned time lacks its velocities)."""
+        return (self._time_dir(time) / name).is_file()
 
     def field(self, name: str, time: float) -> np.ndarray:
         """Internal values of a field at a written time: (n,) or (n, 3)."""

@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from postprocess.bed import SURFACE_THRESHOLD, BedError, BedSampler, passive_rotation, solids_mass
-from postprocess.io import CaseError, DrumCase, rows_not_on_disk
+from postprocess.io import CaseError, DrumCase, on_times, rows_not_on_disk
 from postprocess.maps import select_times, time_series_plot, volume_fraction_map
 
 FREEBOARD = 0.01
@@ -170,14 +170,19 @@ def report(case_path: Path, map_every: float = 0.5, maps: bool = True,
     sampler = BedSampler(case.mesh.centres, case.scene["drum_diameter"] / 2)
     map_times = set(select_times(times, case.period, map_every)) if maps else set()
     pp = case.path / "postProcessing"
-    # the times a restored case no longer holds (cases.restart)
-    kept = [row_from_csv(r) for r in rows_not_on_disk(pp / "bed.csv", times)]
+    # the times a restored case no longer holds (cases.restart), and those
+    # thinned to their solids fractions since they were measured whole
+    # (cases.storage): measured again, their velocity measures would be NaN
+    whole = [t for t in times if case.has_field("U.air", t)]
+    kept = [row_from_csv(r) for r in rows_not_on_disk(pp / "bed.csv", whole)]
+    measured_before = [r.time for r in kept]
+    todo = [t for t in times if not on_times(t, measured_before)]
     rows = []
-    for i, t in enumerate(times):
+    for i, t in enumerate(todo):
         row, (alphas, surface) = measure(case, sampler, t)
         rows.append(row)
         if out is not None:
-            print(f"  [{i + 1}/{len(times)}] t = {t:8.3f} s  rev {row.revolutions:5.2f}"
+            print(f"  [{i + 1}/{len(todo)}] t = {t:8.3f} s  rev {row.revolutions:5.2f}"
                   f"  angle {row.angle_deg:6.2f} deg  layer {row.active_layer_mm:6.1f} mm"
                   f"  max solids {row.max_solids:.3f}  air max {row.air_max:.3f} m/s",
                   file=out, flush=True)

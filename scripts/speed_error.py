@@ -39,29 +39,36 @@ front is drawn through healthy variants only. Writes the table (CSV), after ever
 variant, and the speed-against-error plot (PNG, Pareto front marked).
 Cases live in ``--workdir`` and resume when the script is run again.
 
-What a new checkout lacks (``run/`` is not kept) is not lost: a variant
-not measured in ``--workdir`` keeps its row of the existing table, and the
-reference, once measured, is archived beside the table
-(``<stem>_reference/``: its measures and its compared maps, about 0.3 MB),
-so that a variant run later is measured against the same reference run
-without rerunning it (``--rerun-reference`` does).
+What a new checkout lacks (``run/`` is not kept) is not lost:
+
+- every finished variant is archived beside the table
+  (``<stem>_compared/<variant>/``: its measures and its compared maps,
+  about 0.1 MB on 5456 cells; each mesh once), is not run again
+  (``--rerun NAME`` does), and is compared from there: so a new reference
+  re-measures every archived variant's errors without running it;
+- a variant stopped part-way (a signal, the session's end) is packed into
+  ``<stem>_runs/<variant>.tar.xz`` (:mod:`cases.restart`, with the times of
+  its measuring window thinned to the solids fractions the window means
+  need), restored in a new work folder and resumed; the pack is removed once
+  the variant finishes;
+- a variant neither archived nor run keeps its row of the existing table.
 
 Usage::
 
     python scripts/speed_error.py [--defaults current|session4] [--workdir DIR]
         [--jobs 2] [--only NAME ...] [--horizon 10] [-o docs/results/speed_error.csv]
-        [--archive DIR] [--rerun-reference]
+        [--archive DIR] [--rerun NAME ...] [--reference NAME]
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
-import functools
 import json
 import math
 import multiprocessing
 import os
+import shutil
 import signal
 import sys
 from dataclasses import dataclass
@@ -71,7 +78,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from cases.run import run_case
+from cases.restart import RestartError, carry_over, restore_scene
+from cases.run import last_run, reached_end, run_case
 from cases.scene import load_scene
 from cases.variants import SESSION4_DEFAULTS, SESSION5_DEFAULTS, case_folder, prepare_case
 from postprocess.tables import read_table, typed_row, write_table
@@ -89,6 +97,10 @@ REFERENCE = "reference: maxCo 0.1"
 #: step of 2e-4 s; 22000 cells: 5.5 times the step's cost), the ones to
 #: leave out when short of time (``--only``).
 VARIANTS: dict[str, dict] = {
+    # the issue's reference: the 21824-cell mesh at maxCo 0.1, on 2 ranks
+    # (about 4 h for 10 s, 7 h on one core); it resumes across checkouts
+    # from its run archive
+    "22000 cells, maxCo 0.1": {"cells": 22000, "max_co": 0.1, "n_procs": 2},
     REFERENCE: {"max_co": 0.1},
     "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
     "maxCo 1, maxDeltaT 5e-3": {},
@@ -139,7 +151,7 @@ DEFAULTS: dict[str, dict] = {
 OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),
            "session4": (Path("run/speed_error"), Path("docs/results/speed_error_session4.csv"))}
 #: bump when measure() changes: cached measures of another version are redone
-MEASURE_VERSION = 6
+MEASURE_VERSION = 7
 LACEY_TOL = 0.02
 MAP_TOL = 0.05
 
@@ -180,16 +192,16 @@ def _run(args: tuple[str, str, float]) -> tuple[str, int | None]:
 # ----------------------------------------------------------------- measures
 def measure(case: Path, window_start: float) -> dict:
     """Costs, health and the compared quantities of one run variant."""
-    from postprocess.bed import BedSampler
-    from postprocess.io import DrumCase, on_write_grid
+    from postprocess.io import DrumCase, on_times, on_write_grid
     from postprocess.mixing import mixing_report, window_means
-    from postprocess.report import measure as bed_measure
+    from postprocess.report import report
 
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     c = DrumCase(case)
     sim, steps = status["sim_seconds_total"], status.get("steps_total", status["steps"])
     row = {
-        "cells": c.mesh.n_cells, "status": status["status"],
+        "cells": c.mesh.n_cells, "ranks": int(c.scene.get("n_procs", 1)),
+        "status": status["status"],
         "sim_time_s": status["sim_time"],
         "wall_s_per_rev": status["wall_seconds_total"] / sim * c.period if sim else math.nan,
         "steps": steps, "mean_dt_s": sim / steps if steps else math.nan,
@@ -201,9 +213,12 @@ def measure(case: Path, window_start: float) -> dict:
     # the regular writes alone: a stop and resume writes an off-grid time,
     # which neither the other runs' windows nor their means have
     interval = c.scene.get("write_interval")
-    window = on_write_grid([t for t in c.times() if t >= window_start - 1e-9], interval)
-    sampler = BedSampler(c.mesh.centres, c.scene["drum_diameter"] / 2)
-    beds = [bed_measure(c, sampler, t)[0] for t in window]
+    solids = tuple(f"alpha.{p}" for p in c.solid_phases)
+    window = on_write_grid([t for t in c.times(complete_for=solids) if t >= window_start - 1e-9],
+                           interval)
+    # the bed's measures from its table: a time thinned for the run archive
+    # (cases.restart, thinned_from) keeps the row measured while it was whole
+    beds = [b for b in report(case, maps=False) if on_times(b.time, window)]
     angles = np.array([b.angle_deg for b in beds])
     layers = np.array([b.active_layer_mm for b in beds])
     n_angles = int(np.isfinite(angles).sum())
@@ -222,91 +237,116 @@ def measure(case: Path, window_start: float) -> dict:
         "active_layer_mm": float(np.nanmean(layers)) if np.isfinite(layers).any()
         else math.nan,
         # the spurious air current over the bed (README, foundation issue)
-        "air_max_mps": float(np.mean([b.air_max for b in beds])) if beds else math.nan,
+        "air_max_mps": float(np.nanmean([b.air_max for b in beds])) if beds else math.nan,
         "version": MEASURE_VERSION,
     })
     return row
 
 
-@functools.lru_cache(maxsize=8)
-def _fields(case_path: str, times: float | tuple[float, ...]) -> dict:
-    """The compared fields of a case, at a time or averaged over several (cached)."""
+def _compared_fields(case: DrumCase, times: float | list[float]) -> dict[str, np.ndarray]:
+    """The solids' alpha maps at a time or averaged over several, as archived (float32)."""
     from postprocess.compare import phase_fields
-    from postprocess.io import DrumCase
 
-    return phase_fields(DrumCase(case_path), list(times) if isinstance(times, tuple) else times)
+    return {k: _as_archived(v) for k, v in phase_fields(case, times).items()
+            if k.startswith("alpha.")}
+
+
+def _as_archived(values: np.ndarray) -> np.ndarray:
+    # rounded to the archive's float32, computed on in float64
+    return np.asarray(values, dtype=np.float32).astype(float)
 
 
 @dataclass
-class Reference:
-    """What a variant's errors need of the reference run.
+class ComparedRun:
+    """What the errors need of one measured run: its measures, mesh and alpha maps.
 
-    Built from the reference's case (:meth:`from_case`) or from its archive
-    (:meth:`load`): the archive keeps the reference's measures, mesh and
-    compared fields (window mean and horizon), so that a variant measured
-    later, in a work folder without the reference's case, is compared with
-    the same reference run rather than a rerun of it. It quacks like a
+    Built from the run's case (:meth:`from_case`) or from the study's archive
+    (:meth:`load`), where every finished variant is kept (:meth:`save`:
+    about 0.1 MB on 5456 cells, the mesh once per mesh). So a run measured
+    in another checkout, without the other runs' cases, is compared with
+    the same runs rather than reruns of them, and a new reference re-measures
+    the variants' errors without running them again. The maps are kept as
+    float32 and compared only in that form, whether read from a case or from
+    the archive, so both give the same errors. It quacks like a
     :class:`postprocess.io.DrumCase` for :func:`postprocess.compare.compare_fields`.
     """
 
+    name: str
     measured: dict
     path: Path
     mesh: SimpleNamespace
     scene: dict
-    window_start: float
     window_fields: dict[str, np.ndarray]
     horizon_fields: dict[str, np.ndarray]
     snapshot_noise: float
 
     @classmethod
-    def from_case(cls, case: Path, measured: dict, window_start: float,
-                  lag: float = 1.0) -> "Reference":
+    def from_case(cls, name: str, case: Path, measured: dict, lag: float = 1.0) -> "ComparedRun":
         from postprocess.io import DrumCase
 
         c = DrumCase(case)
         window, horizon = measured["window"], measured["horizon_s"]
+        mesh = SimpleNamespace(n_cells=c.mesh.n_cells, centres=_as_archived(c.mesh.centres),
+                               areas=_as_archived(c.mesh.areas))
+        run = cls(name, measured, Path(case), mesh, {"drum_diameter": c.scene["drum_diameter"]},
+                  _compared_fields(c, list(window)) if window else {},
+                  _compared_fields(c, horizon), math.nan)
         earlier = [t for t in window if t < horizon]
-        noise = math.nan
         if earlier:         # its map L1 between the horizon and ``lag`` s before
             before = min(earlier, key=lambda t: abs(t - (horizon - lag)))
-            noise = _map_l1(c, c, _fields(str(case), horizon), _fields(str(case), before))
-        return cls(measured, Path(case),
-                   SimpleNamespace(n_cells=c.mesh.n_cells, centres=c.mesh.centres,
-                                   areas=c.mesh.areas),
-                   {"drum_diameter": c.scene["drum_diameter"]}, window_start,
-                   _fields(str(case), tuple(window)), _fields(str(case), horizon), noise)
+            run.snapshot_noise = _map_l1(run, run, run.horizon_fields,
+                                         _compared_fields(c, before))
+        return run
 
-    def save(self, folder: Path) -> Path:
-        """Write the archive: ``reference.json`` and ``fields.npz`` in ``folder``."""
+    def save(self, archive: Path) -> Path:
+        """Write ``<archive>/<name's folder>/`` (``compared.json``, ``fields.npz``) and its mesh."""
+        import hashlib
+
+        folder = case_folder(archive, self.name)
         folder.mkdir(parents=True, exist_ok=True)
-        (folder / "reference.json").write_text(json.dumps(
-            {"measured": self.measured, "case": self.path.name, "scene": self.scene,
-             "window_start": self.window_start, "snapshot_noise": self.snapshot_noise}, indent=1) + "\n")
-        np.savez_compressed(folder / "fields.npz", centres=self.mesh.centres,
-                            areas=self.mesh.areas,
-                            **{f"window/{k}": v for k, v in self.window_fields.items()},
-                            **{f"horizon/{k}": v for k, v in self.horizon_fields.items()})
+        digest = hashlib.sha1(self.mesh.centres.tobytes()).hexdigest()[:10]
+        mesh = f"mesh_{self.mesh.n_cells}_{digest}.npz"
+        if not (archive / mesh).exists():
+            np.savez_compressed(archive / mesh, centres=self.mesh.centres.astype(np.float32),
+                                areas=self.mesh.areas.astype(np.float32))
+        (folder / "compared.json").write_text(json.dumps(
+            {"variant": self.name, "measured": self.measured, "case": self.path.name,
+             "mesh": mesh, "scene": self.scene, "snapshot_noise": self.snapshot_noise},
+            indent=1) + "\n")
+        np.savez_compressed(folder / "fields.npz",
+                            **{f"window/{k}": v.astype(np.float32)
+                               for k, v in self.window_fields.items()},
+                            **{f"horizon/{k}": v.astype(np.float32)
+                               for k, v in self.horizon_fields.items()})
         return folder
 
     @classmethod
-    def load(cls, folder: Path) -> "Reference":
-        record = json.loads((folder / "reference.json").read_text())
-        with np.load(folder / "fields.npz") as data:
-            arrays = {k: data[k] for k in data.files}
+    def load(cls, archive: Path, name: str) -> "ComparedRun | None":
+        """The run ``name`` archived in ``archive``, or None."""
+        folder = case_folder(archive, name)
+        if not (folder / "compared.json").exists():
+            return None
+        record = json.loads((folder / "compared.json").read_text())
+        with np.load(archive / record["mesh"]) as mesh, np.load(folder / "fields.npz") as data:
+            centres, areas = mesh["centres"].astype(float), mesh["areas"].astype(float)
+            arrays = {k: data[k].astype(float) for k in data.files}
         part = {kind: {k.split("/", 1)[1]: v for k, v in arrays.items()
                        if k.startswith(kind + "/")} for kind in ("window", "horizon")}
-        return cls(record["measured"], folder / record["case"],
-                   SimpleNamespace(n_cells=len(arrays["areas"]), centres=arrays["centres"],
-                                   areas=arrays["areas"]),
-                   record["scene"], record["window_start"], part["window"], part["horizon"], record["snapshot_noise"])
+        return cls(name, record["measured"], folder / record["case"],
+                   SimpleNamespace(n_cells=len(areas), centres=centres, areas=areas),
+                   record["scene"], part["window"], part["horizon"], record["snapshot_noise"])
+
+    @property
+    def window_start(self) -> float:
+        return self.measured["window_start"]
 
 
-def _map_l1(case, ref, fa: dict, fb: dict) -> float:
+def _map_l1(run: ComparedRun, ref: ComparedRun, fa: dict, fb: dict) -> float:
     """Largest relative L1 of a solid's alpha map (``fa``) against the reference's (``fb``)."""
     from postprocess.compare import compare_fields
 
     worst = 0.0
-    for d in compare_fields(case, ref, fa, fb):
+    for d in compare_fields(run, ref, fa, fb):
         if d.field.startswith("alpha."):
             mean_ref = float(np.sum(fb[d.field] * ref.mesh.areas) / np.sum(ref.mesh.areas))
             worst = max(worst, d.l1 / mean_ref)
@@ -317,25 +357,20 @@ def _same_times(a: list[float], b: list[float]) -> bool:
     return len(a) == len(b) and all(abs(x - y) < 1e-6 for x, y in zip(sorted(a), sorted(b)))
 
 
-def errors(case: Path, row: dict, ref: Reference) -> dict:
+def errors(run: ComparedRun, ref: ComparedRun) -> dict:
     """The errors of a measured variant against the reference."""
-    from postprocess.io import DrumCase
-
-    m = ref.measured
+    row, m = run.measured, ref.measured
     if abs(row["horizon_s"] - m["horizon_s"]) > 1e-6:
         return dict.fromkeys(ERROR_KEYS, math.nan)
-    c = DrumCase(case)
     return {
         "lacey_error": abs(row["lacey"] - m["lacey"]),
         "lacey_window_error": abs(row["lacey_window"] - m["lacey_window"]),
         "centroid_error_mm": math.dist(row["centroid_small_mm"], m["centroid_small_mm"]),
         # NaN unless the variant wrote the reference's window (a horizon
         # before the window's start, or other write times)
-        "map_l1_rel": _map_l1(c, ref, _fields(str(case), tuple(row["window"])),
-                              ref.window_fields)
+        "map_l1_rel": _map_l1(run, ref, run.window_fields, ref.window_fields)
         if row["window"] and _same_times(row["window"], m["window"]) else math.nan,
-        "snapshot_map_l1_rel": _map_l1(c, ref, _fields(str(case), row["horizon_s"]),
-                                       ref.horizon_fields),
+        "snapshot_map_l1_rel": _map_l1(run, ref, run.horizon_fields, ref.horizon_fields),
         "angle_error_deg": abs(row["angle_deg"] - m["angle_deg"]),
         "active_layer_error_mm": abs(row["active_layer_mm"] - m["active_layer_mm"]),
     }
@@ -405,13 +440,13 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
           previous: Path | None = None) -> list[dict]:
     """One row per variant, in ``VARIANTS``' order (measures cached in each case).
 
-    A variant measured in ``cases`` gets a fresh row; one that is not (not
-    run here, still running, or stopped part-way where the ``previous``
-    table has it finished) keeps its row of the ``previous`` table, so
-    that a study resumed in a new work folder loses nothing it measured
-    before. The errors are against the reference measured in ``cases``,
-    whose archive is then (re)written to ``archive``, or else against the
-    reference archived there.
+    A variant measured in ``cases`` gets a fresh row and, once finished, is
+    archived in ``archive`` (:class:`ComparedRun`). One that is not (not
+    run here, still running, or stopped part-way on a rerun) is taken from
+    the archive, where it was measured with the same overrides and window,
+    or else keeps its row of the ``previous`` table; so a study resumed in
+    a new work folder loses nothing it measured before. The errors are
+    against the reference, from its case or from the archive.
     """
     measured = {}
     for name in names:
@@ -439,39 +474,63 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
         # other days (other loads of the machine) are not comparable
         measured[name]["measured_on"] = datetime.fromtimestamp(
             status.stat().st_mtime).date().isoformat()
-    ref = None
-    live = measured.get(reference)
-    if live is not None and live["status"] == "finished" and "error" not in live:
-        ref = Reference.from_case(cases[reference], live, window_start)
+    finished = [n for n, m in measured.items() if m["status"] == "finished" and "error" not in m]
+    compared: dict[str, ComparedRun] = {}
+
+    def compare(name: str) -> None:
+        compared[name] = ComparedRun.from_case(name, cases[name],
+                                               {**measured[name], "overrides": VARIANTS[name]})
         if archive is not None:
-            ref.save(archive)
-    elif archive is not None and (archive / "reference.json").exists():
-        ref = Reference.load(archive)
-        if abs(ref.window_start - window_start) > 1e-9:
+            compared[name].save(archive)
+
+    if reference in finished:
+        compare(reference)
+    for name in VARIANTS:
+        # the archived run stands in for one not run here or stopped part-way
+        # on a rerun; a rerun that finished or failed replaces it
+        if (name in compared or archive is None
+                or measured.get(name, {}).get("status", "interrupted") != "interrupted"):
+            continue
+        run = ComparedRun.load(archive, name)
+        if run is None or run.measured.get("overrides") != VARIANTS[name]:
+            continue        # another variant under that name once: not compared
+        if abs(run.window_start - window_start) <= 1e-9:
+            compared[name] = run
+        elif name == reference:
             raise ValueError(f"--window-start {window_start} differs from the archived"
-                             f" reference's ({ref.window_start}, {archive}): rerun the"
+                             f" reference's ({run.window_start}, {archive}): rerun the"
                              " reference or use its window")
+    ref = compared.get(reference)
+    # the finished runs measured here: compared with the reference, and archived
+    for name in finished:
+        if name not in compared and (ref is not None or archive is not None):
+            compare(name)
     earlier = {r["variant"]: typed_row(r) for r in read_table(previous)} \
         if previous and previous.exists() else {}
     # the speed-up is over the study's setting run the same day: this
     # machine's wall times differ between days by up to a factor of 2
-    study = (measured[STUDY] if measured.get(STUDY, {}).get("status") == "finished"
-             else earlier.get(STUDY))
+    study = (compared[STUDY].measured if STUDY in compared
+             else measured.get(STUDY, earlier.get(STUDY)))
     rows = []
     for name in VARIANTS:
-        # a rerun stopped part-way (a resume is pending) does not replace
-        # the finished row it is rerunning
-        rerun_pending = (name in measured and measured[name]["status"] == "interrupted"
+        live = measured.get(name)
+        # a rerun stopped part-way (a resume pending) does not replace the
+        # finished run it is rerunning
+        rerun_pending = (live is not None and live["status"] == "interrupted"
                          and earlier.get(name, {}).get("status") == "finished")
-        if name not in measured or rerun_pending:
+        if name in compared:
+            m = compared[name].measured
+        elif live is not None and not rerun_pending:
+            m = live
+        else:
             if name in earlier:
                 rows.append(earlier[name])
             continue
-        m = measured[name]
         row = {"variant": name, "reference": reference, "overrides": json.dumps(VARIANTS[name]),
-               **{k: v for k, v in m.items() if k not in ("window", "centroid_small_mm")}}
-        if ref is not None and m["status"] == "finished" and "error" not in m:
-            row.update(errors(cases[name], m, ref))
+               **{k: v for k, v in m.items() if k not in ("window", "centroid_small_mm",
+                                                          "overrides")}}
+        if ref is not None and name in compared:
+            row.update(errors(compared[name], ref))
             row["within_tolerance"] = (row["healthy"] and row["lacey_window_error"] <= LACEY_TOL
                                        and row["map_l1_rel"] <= MAP_TOL)
         if study is not None and "error" not in m:
@@ -492,11 +551,11 @@ def markdown(table: Path) -> str:
 
     rows = read_table(table)
     return markdown_table(
-        ["variant", "cells", "wall s / rev", "peak memory [MB]", "speed-up over the study's dt",
+        ["variant", "cells", "ranks", "wall s / rev", "peak memory [MB]", "speed-up over the study's dt",
          "Lacey error (window)",
          "Lacey error (horizon)", "map L1 (window)", "angle error [deg]",
          "active layer error [mm]", "healthy", "within tolerance", "measured on"],
-        [[r["variant"], r["cells"], _number(r["wall_s_per_rev"], ".0f"),
+        [[r["variant"], r["cells"], r.get("ranks") or "1", _number(r["wall_s_per_rev"], ".0f"),
           _number(r.get("peak_memory_mb", ""), ".0f"),
           _number(r.get("speed_up_vs_study", ""), ".1f"),
           _number(r.get("lacey_window_error", ""), ".3f"),
@@ -527,11 +586,11 @@ def main(argv: list[str] | None = None) -> int:
                         help="the CSV; the plot beside it (default: docs/results/speed_error.csv,"
                              " or speed_error_session4.csv for --defaults session4)")
     parser.add_argument("--archive", type=Path,
-                        help="the reference's archive: its measures and compared fields, written"
-                             " when it is measured and used when its case is not in --workdir"
-                             " (default: beside --output, <stem>_reference/)")
-    parser.add_argument("--rerun-reference", action="store_true",
-                        help="run the reference even though it is archived")
+                        help="where every finished variant's measures and compared maps are"
+                             " kept (default: beside --output, <stem>_compared/): an archived"
+                             " variant is not run again, and is compared from there")
+    parser.add_argument("--rerun", nargs="+", default=[], metavar="NAME",
+                        help="run these variants even though they are archived")
     parser.add_argument("--report-only", action="store_true",
                         help="tabulate what has run, run nothing")
     parser.add_argument("--markdown", action="store_true",
@@ -542,20 +601,29 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     args.workdir = args.workdir or OUTPUTS[args.defaults][0]
     args.output = args.output or OUTPUTS[args.defaults][1]
-    args.archive = args.archive or args.output.with_name(args.output.stem + "_reference")
-    unknown = [n for n in [*(args.only or []), args.reference] if n not in VARIANTS]
+    args.archive = args.archive or args.output.with_name(args.output.stem + "_compared")
+    # the restart archives of the variants stopped part-way (cases.restart)
+    runs = args.output.with_name(args.output.stem + "_runs")
+    unknown = [n for n in [*(args.only or []), *args.rerun, args.reference] if n not in VARIANTS]
     if unknown:
         parser.error(f"unknown variant {unknown[0]!r}; known: {', '.join(VARIANTS)}")
     names = [n for n in VARIANTS if not args.only or n in args.only or n == args.reference]
     args.workdir.mkdir(parents=True, exist_ok=True)
     cases = {n: case_folder(args.workdir, n) for n in names}
-    archived = ((args.archive / "reference.json").exists() and not args.rerun_reference
-                and not (cases[args.reference] / "postProcessing" / "run_status.json").exists())
-    if archived:
-        print(f"reference: {args.archive} (run {args.reference!r} again with"
-              " --rerun-reference)", flush=True)
-    to_run = [n for n in names if not (archived and n == args.reference)]
 
+    def archived(name: str) -> bool:
+        run = ComparedRun.load(args.archive, name)
+        return (run is not None and name not in args.rerun
+                and run.measured.get("overrides") == VARIANTS[name]
+                and abs(run.window_start - args.window_start) <= 1e-9
+                and abs(run.measured["horizon_s"] - args.horizon) <= 1e-6
+                and not (cases[name] / "postProcessing" / "run_status.json").exists())
+
+    done = [n for n in names if archived(n)]
+    if done:
+        print(f"archived in {args.archive}, not run again (--rerun NAME runs one):"
+              f" {', '.join(done)}", flush=True)
+    to_run = [n for n in names if n not in done]
     def report() -> None:
         try:
             rows = table(names, cases, args.window_start, args.reference, args.archive,
@@ -572,8 +640,8 @@ def main(argv: list[str] | None = None) -> int:
         for r in rows:
             print(" | ".join(f"{r.get(k, ''):.3g}" if isinstance(r.get(k), float)
                              else str(r.get(k, "")) for k in keys), flush=True)
-        if (args.archive / "reference.json").exists():
-            ref = Reference.load(args.archive)
+        ref = ComparedRun.load(args.archive, args.reference)
+        if ref is not None:
             print(f"reference snapshot noise (map L1 of its horizon against 1 s earlier):"
                   f" {ref.snapshot_noise:.3f}; its window-mean angle"
                   f" {ref.measured['angle_deg']:.1f} +- {ref.measured['angle_se_deg']:.1f}"
@@ -585,6 +653,14 @@ def main(argv: list[str] | None = None) -> int:
     meshed: dict[int, Path] = {}
     for name in to_run:     # mesh and initialise here, run in the pool
         scene = variant_scene(name, args.horizon, args.write_interval, args.defaults)
+        packed = runs / (cases[name].name + ".tar.xz")
+        if packed.exists() and not (cases[name] / "scene.json").exists():
+            try:
+                t = restore_scene(packed, cases[name], scene)
+                print(f"{name}: restored from {packed}, resumes from t = {t:g} s", flush=True)
+            except RestartError as err:
+                print(f"{name}: starts over: {err}", flush=True)
+                shutil.rmtree(cases[name], ignore_errors=True)
         prepare_case(scene, cases[name], meshed.get(scene.cells))
         meshed.setdefault(scene.cells, cases[name])
     failed = []
@@ -616,6 +692,21 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         for sig, handler in handlers.items():
             signal.signal(sig, handler)
+    for name in to_run:
+        # a variant stopped part-way is packed, to resume in another
+        # checkout; with the times of its window thinned to the maps (the
+        # window means need them); a finished one no longer needs its pack
+        packed = runs / (cases[name].name + ".tar.xz")
+        if last_run(cases[name]).get("status") == "interrupted":
+            try:
+                said = carry_over(cases[name], packed, thinned_from=args.window_start)
+            except RestartError as err:
+                said = f"{name}: not packed: {err}"
+            if said:
+                print(said, flush=True)
+        elif reached_end(cases[name]) and packed.exists():
+            packed.unlink()
+            print(f"{name}: finished; its restart archive {packed} was removed", flush=True)
     if stop.is_set():
         print("stopped by a signal: the running variants wrote their time;"
               " run the script again to resume", flush=True)

@@ -60,6 +60,39 @@ def test_a_packed_run_resumes_elsewhere_with_its_earlier_rows(tmp_path):
     assert status["sim_time"] == pytest.approx(0.5) and status["start_time"] == pytest.approx(0.3)
 
 
+def test_a_pack_with_thinned_times_keeps_a_window_s_maps_and_resumes(tmp_path):
+    """thinned_from: the times since then go in with their solids fractions alone."""
+    from cases.generate import generate
+    from cases.restart import pack, restore
+    from cases.run import run_case, set_aside_incomplete
+    from cases.scene import load_scene
+    from postprocess.io import DrumCase
+    from postprocess.report import report
+
+    first = tmp_path / "here" / "size"
+    generate(load_scene("size", cells=700, end_time=0.3, write_interval=0.1,
+                        stop_when_steady=False), first)
+    subprocess.run(["./Allrun"], cwd=first, check=True, capture_output=True)
+    layers = {round(r.time, 6): r.active_layer_mm for r in report(first, maps=False)}
+    archive = pack(first, tmp_path / "restart.tar.xz", thinned_from=0.15)
+    with tarfile.open(archive) as tar:
+        names = set(tar.getnames())
+    assert {"0.2/alpha.small", "0.2/alpha.large", "0.3/U.large"} <= names
+    assert "0.2/U.large" not in names and not any(n.startswith("0.1/") for n in names)
+
+    elsewhere = tmp_path / "there" / "size"
+    assert restore(archive, elsewhere) == pytest.approx(0.3)
+    assert set_aside_incomplete(elsewhere) == []      # the newest time stays the resume point
+    case = DrumCase(elsewhere)
+    assert case.times(complete_for=("alpha.small",)) == pytest.approx([0.0, 0.2, 0.3])
+    assert not case.has_field("U.air", 0.2) and case.has_field("U.air", 0.3)
+    # the thinned time keeps the bed measures taken while it was whole
+    again = {round(r.time, 6): r.active_layer_mm for r in report(elsewhere, maps=False)}
+    assert again[0.2] == pytest.approx(layers[0.2], abs=0.01, nan_ok=True)   # as in bed.csv
+    assert run_case(elsewhere, end_time=0.4) == 0
+    assert DrumCase(elsewhere).times()[-1] == pytest.approx(0.4)
+
+
 def test_pack_refuses_what_is_not_a_generated_case(tmp_path):
     from cases.restart import RestartError, pack
 

@@ -123,7 +123,7 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     # the README's table from the CSV: one row per variant, "-" where unmeasured
     table = speed_error.markdown(out).splitlines()
     assert len(table) == 2 + 3
-    assert table[0].startswith("| variant | cells | wall s / rev | peak memory [MB] |")
+    assert table[0].startswith("| variant | cells | ranks | wall s / rev | peak memory [MB] |")
     # each measured row says the day it ran: wall times of other days are not comparable
     assert table[0].endswith("| measured on |")
     ran = datetime.date.fromisoformat(ref["measured_on"])
@@ -137,17 +137,32 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     assert before == after
     rows = {r["variant"]: r for r in csv.DictReader(open(out))}   # the failed one ran again
     # a new work folder (as in a new session, whose checkout has no run/):
-    # the reference is not rerun but read from its archive beside the table,
-    # the variant rerun there gets the same errors, the others keep their rows
-    archive = tmp_path / "table_reference"
-    assert (archive / "reference.json").exists() and (archive / "fields.npz").exists()
-    again = ["--workdir", str(tmp_path / "work2"), *argv[2:], "--only", "fixed dt 2e-3"]
+    # the finished variants are not rerun but read from their archive
+    # beside the table, a variant rerun there gets the same errors, the
+    # failed one keeps its row
+    archive = tmp_path / "table_compared"
+    for folder in ("reference__maxCo_0_1", "fixed_dt_2e_3"):
+        assert (archive / folder / "compared.json").exists()
+        assert (archive / folder / "fields.npz").exists()
+    assert not (archive / "unknown_scheme").exists()
+    assert len(list(archive.glob("mesh_*.npz"))) == 1      # one mesh, kept once
+    speed_error.main(["--workdir", str(tmp_path / "work2"), *argv[2:],
+                      "--only", "fixed dt 2e-3"])
+    assert not (tmp_path / "work2" / "reference__maxCo_0_1").exists()
+    assert not (tmp_path / "work2" / "fixed_dt_2e_3" / "postProcessing").exists()
+    assert {r["variant"]: r for r in csv.DictReader(open(out))} == rows
+    again = ["--workdir", str(tmp_path / "work2"), *argv[2:], "--only", "fixed dt 2e-3",
+             "--rerun", "fixed dt 2e-3"]
     speed_error.main(again)
     assert not (tmp_path / "work2" / "reference__maxCo_0_1").exists()
     rows2 = {r["variant"]: r for r in csv.DictReader(open(out))}
     assert list(rows2) == list(rows)
     assert rows2["unknown scheme"] == rows["unknown scheme"]
-    assert rows2[speed_error.REFERENCE] == rows[speed_error.REFERENCE]
+    # the reference's row is the archived run's; its speed-up is over the
+    # study's setting, which has just run again
+    same = [k for k in rows[speed_error.REFERENCE] if k != "speed_up_vs_study"]
+    assert ({k: rows2[speed_error.REFERENCE][k] for k in same}
+            == {k: rows[speed_error.REFERENCE][k] for k in same})
     for key in ("lacey_window_error", "map_l1_rel", "snapshot_map_l1_rel", "angle_error_deg"):
         assert float(rows2["fixed dt 2e-3"][key]) == pytest.approx(float(cheap[key]), abs=1e-12)
     assert rows2["fixed dt 2e-3"]["within_tolerance"] == cheap["within_tolerance"]
@@ -198,3 +213,17 @@ def test_a_stopped_study_writes_the_running_variant_and_starts_no_other(tmp_path
     # the time it stopped at is written, for the rerun to resume from
     assert any(p.name != "0" and p.name.replace(".", "").isdigit() for p in log.parent.iterdir())
     assert not (work / "second" / "postProcessing" / "run_status.json").exists()
+    # packed, to resume in another checkout: restored there and run on
+    packed = tmp_path / "table_runs" / "reference__maxCo_0_1.tar.xz"
+    assert packed.exists() and "commit it to resume" in stdout
+    stopped_at, steps_before = status["sim_time"], status["steps_total"]
+    script = STOPPED_STUDY.format(scripts=str(ROOT / "scripts"), work=str(tmp_path / "work2"),
+                                  out=str(tmp_path / "table.csv"))
+    proc = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    log = tmp_path / "work2" / "reference__maxCo_0_1" / "log.reactingMultiphaseEulerFoam"
+    stdout, stderr = stop_once_stepping(proc, log)
+    assert f"restored from {packed}, resumes from t = {stopped_at:g} s" in stdout, stdout
+    status = json.loads((log.parent / "postProcessing" / "run_status.json").read_text())
+    # run on from there (first to the write grid, as any resume)
+    assert status["sim_time"] > stopped_at and status["steps_total"] > steps_before
