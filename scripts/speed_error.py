@@ -565,6 +565,31 @@ def markdown(table: Path) -> str:
           r.get("within_tolerance", ""), r.get("measured_on", "") or "-"] for r in rows])
 
 
+#: the measures :func:`diff` compares between two tables of the same variants
+DIFF_KEYS = ("lacey", "lacey_window", "angle_deg", "active_layer_mm", "mass_drift", "theta_max",
+             "steps", "wall_s_per_rev")
+
+
+def diff(table: Path, other: Path, names: list[str] | None = None) -> str:
+    """A Markdown table of each variant's measures in ``other`` against ``table``'s.
+
+    For a rerun of the same settings (another day, a resumed run): what a
+    rerun changes, the noise floor of the errors.
+    """
+    from postprocess.tables import markdown_table
+
+    now = {r["variant"]: typed_row(r) for r in read_table(table)}
+    then = {r["variant"]: typed_row(r) for r in read_table(other)}
+    shared = [n for n in now if n in then and (not names or n in names)]
+    rows = []
+    for name in shared:
+        for key in DIFF_KEYS:
+            a, b = then[name].get(key, math.nan), now[name].get(key, math.nan)
+            rows.append([name, key, f"{a:.6g}", f"{b:.6g}", f"{b - a:+.3g}"])
+    return markdown_table(["variant", "measure", f"{other.name}", f"{table.name}", "change"],
+                          rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--defaults", choices=sorted(DEFAULTS), default="current",
@@ -595,9 +620,15 @@ def main(argv: list[str] | None = None) -> int:
                         help="tabulate what has run, run nothing")
     parser.add_argument("--markdown", action="store_true",
                         help="print the README's table of --output's CSV, run nothing")
+    parser.add_argument("--diff", type=Path, metavar="CSV",
+                        help="print each variant's measures in another table (an earlier"
+                             " run's) against --output's (--only: those variants), run nothing")
     args = parser.parse_args(argv)
     if args.markdown:
         print(markdown(args.output or OUTPUTS[args.defaults][1]))
+        return 0
+    if args.diff:
+        print(diff(args.output or OUTPUTS[args.defaults][1], args.diff, args.only))
         return 0
     args.workdir = args.workdir or OUTPUTS[args.defaults][0]
     args.output = args.output or OUTPUTS[args.defaults][1]

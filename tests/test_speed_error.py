@@ -227,3 +227,19 @@ def test_a_stopped_study_writes_the_running_variant_and_starts_no_other(tmp_path
     status = json.loads((log.parent / "postProcessing" / "run_status.json").read_text())
     # run on from there (first to the write grid, as any resume)
     assert status["sim_time"] > stopped_at and status["steps_total"] > steps_before
+
+
+def test_diff_prints_each_measure_s_change_between_two_runs_of_a_table(tmp_path):
+    from postprocess.tables import write_table
+
+    then, now = tmp_path / "session8.csv", tmp_path / "speed_error.csv"
+    write_table(then, [{"variant": "a", "lacey_window": 0.9487, "angle_deg": 26.56},
+                       {"variant": "gone", "lacey_window": 0.5}])
+    write_table(now, [{"variant": "a", "lacey_window": 0.9487, "angle_deg": 26.54},
+                      {"variant": "new", "lacey_window": 0.7}])
+    lines = speed_error.diff(now, then).splitlines()
+    assert lines[0] == "| variant | measure | session8.csv | speed_error.csv | change |"
+    assert "| a | angle_deg | 26.56 | 26.54 | -0.02 |" in lines
+    assert "| a | lacey_window | 0.9487 | 0.9487 | +0 |" in lines
+    assert not any(line.startswith(("| gone", "| new")) for line in lines)   # in one table only
+    assert speed_error.diff(now, then, ["b"]).count("\n") == 1                # header alone
