@@ -133,6 +133,8 @@ VARIANTS: dict[str, dict] = {
     "momentum predictor": {"momentum_predictor": True},
     "no solid-solid drag": {"solid_solid_drag": False},
     "22000 cells": {"cells": 22000},
+    # between the scenes' mesh and the fine one: how the mesh error falls
+    "11000 cells": {"cells": 11000},
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: The scene defaults a table is measured under (``--defaults``): the
