@@ -120,7 +120,8 @@ def multiphase_values(scene: Scene) -> dict[str, str]:
     """
     blocks = TEMPLATES / scene.solver / "_blocks"
     base = {k: _foam(getattr(scene, k)) for k in ("alpha_max", "solid_friction_coefficient",
-                                                 "solid_hindrance_coefficient")}
+                                                 "solid_hindrance_coefficient",
+                                                 "virtual_mass_coefficient")}
 
     def each(block: str, values: list[dict[str, str]]) -> str:
         src = blocks / block
@@ -137,6 +138,7 @@ def multiphase_values(scene: Scene) -> dict[str, str]:
         "gas_solid_drag": each("gasSolidDrag", phases),
         "solid_solid_drag": each("solidSolidDrag", pairs) if scene.solid_solid_drag else "",
         "heat_transfer": each("heatTransfer", phases),
+        "virtual_mass": each("virtualMass", phases) if scene.virtual_mass_coefficient else "",
     }
 
 

@@ -135,6 +135,9 @@ class Scene:
     #: C_hind [s/m2] of the solid-solid exchange's hindrance term C_hind p_f
     #: (Gera et al. 2004): locks the solids together where the bed is packed
     solid_hindrance_coefficient: float = 0.0
+    #: C_vm of each solid in the air (reactingMultiphaseEulerFoam); 0: no
+    #: virtual mass (the default: the air is 1/1500 of the grains' density)
+    virtual_mass_coefficient: float = 0.0
     air_viscosity: float = 1.84e-5
     air_equation_of_state: str = "adiabaticPerfectFluid"
     # numerics
@@ -372,7 +375,11 @@ def validate(scene: Scene) -> None:
         if getattr(scene, key) not in allowed:
             raise SceneError(f"parameter '{key}' = {getattr(scene, key)!r} is not available"
                              f" with {scene.solver}; choose one of {allowed}")
-    for key in ("solid_friction_coefficient", "solid_hindrance_coefficient"):
+    if scene.virtual_mass_coefficient and scene.solver != "reactingMultiphaseEulerFoam":
+        raise SceneError("parameter 'virtual_mass_coefficient' is available with"
+                         f" reactingMultiphaseEulerFoam only, not {scene.solver}")
+    for key in ("solid_friction_coefficient", "solid_hindrance_coefficient",
+                "virtual_mass_coefficient"):
         if getattr(scene, key) < 0:
             raise SceneError(f"parameter '{key}' must not be negative, got"
                              f" {getattr(scene, key)}")

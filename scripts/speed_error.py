@@ -135,6 +135,8 @@ VARIANTS: dict[str, dict] = {
     "22000 cells": {"cells": 22000},
     # between the scenes' mesh and the fine one: how the mesh error falls
     "11000 cells": {"cells": 11000},
+    # virtual mass of the solids in the air (the scenes have none)
+    "virtual mass 0.5": {"virtual_mass_coefficient": 0.5},
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: The scene defaults a table is measured under (``--defaults``): the

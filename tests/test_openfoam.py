@@ -126,6 +126,19 @@ def test_bed_at_rest_drives_no_air_current_with_air_referenced_p_rgh(
         assert air < limit, f"max |U.air| = {air:.3f} m/s"
 
 
+def test_virtual_mass_is_selected_for_each_solid_in_the_air(coarse_case, tmp_path):
+    """virtual_mass_coefficient > 0: the solver reads a virtual-mass model per solid."""
+    scene = load_scene("size", cells=1400, end_time=0.02, write_interval=0.02,
+                       stop_when_steady=False, virtual_mass_coefficient=0.5)
+    case = generate(scene, tmp_path / "virtual_mass")
+    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+    run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+    assert run_case(case, progress_every=600) == 0
+    log = (case / f"log.{scene.solver}").read_text()
+    for phase in scene.phases:
+        assert f"Selecting virtualMassModel for ({phase.name} in air): constantCoefficient" in log
+
+
 @pytest.fixture(scope="module")
 def short_run(coarse_case):
     """The coarse monodisperse case run for 0.3 s (written every 0.1 s)."""

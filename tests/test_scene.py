@@ -160,3 +160,18 @@ def test_bad_inherits_is_named(tmp_path, scenes, message):
     path.write_text(scenes)
     with pytest.raises(SceneError, match=message):
         load_table(path)
+
+
+def test_virtual_mass_is_off_by_default_and_named_where_unavailable(tmp_path):
+    from cases.generate import generate
+
+    plain = generate(load_scene("size", cells=700), tmp_path / "plain")
+    assert "constantCoefficient" not in (plain / "constant" / "phaseProperties").read_text()
+    with_vm = generate(load_scene("size", cells=700, virtual_mass_coefficient=0.5),
+                       tmp_path / "vm")
+    text = (with_vm / "constant" / "phaseProperties").read_text()
+    assert text.count("Cvm             0.5;") == 2
+    with pytest.raises(SceneError, match="virtual_mass_coefficient"):
+        load_scene("size", virtual_mass_coefficient=-0.5)
+    with pytest.raises(SceneError, match="virtual_mass_coefficient.*reactingMultiphaseEulerFoam"):
+        load_scene("monodisperse", solver="twoPhaseEulerFoam", virtual_mass_coefficient=0.5)
