@@ -139,6 +139,9 @@ VARIANTS: dict[str, dict] = {
     "virtual mass 0.5": {"virtual_mass_coefficient": 0.5},
 }
 STUDY = "fixed dt 1e-3 (study)"
+#: the finest step on the scenes' mesh, while the reference is on a finer
+#: mesh (None: the reference is on the scenes' mesh)
+SAME_MESH_REFERENCE: str | None = None
 #: The scene defaults a table is measured under (``--defaults``): the
 #: table's current defaults, or those of session 4 (cell-centred momentum,
 #: Schaeffer 40 deg from 0.35 on pf, a first step of 1e-3 s), under which
@@ -380,6 +383,15 @@ def errors(run: ComparedRun, ref: ComparedRun) -> dict:
     }
 
 
+def within_tolerance(row: dict, suffix: str = "") -> bool:
+    """Healthy, with the window Lacey index and the maps within the tolerance."""
+    return bool(row["healthy"] and row["lacey_window_error" + suffix] <= LACEY_TOL
+                and row["map_l1_rel" + suffix] <= MAP_TOL)
+
+
+#: the errors also taken against the same mesh's reference, and their suffix
+SAME_MESH_KEYS = ("lacey_window_error", "map_l1_rel", "angle_error_deg")
+SAME_MESH = "_same_mesh"
 ERROR_KEYS = ("lacey_error", "lacey_window_error", "centroid_error_mm", "map_l1_rel",
               "snapshot_map_l1_rel",
               "angle_error_deg", "active_layer_error_mm")
@@ -441,7 +453,8 @@ def plot(rows: list[dict], path: Path, reference: str = REFERENCE) -> Path:
 
 def table(names: list[str], cases: dict[str, Path], window_start: float,
           reference: str = REFERENCE, archive: Path | None = None,
-          previous: Path | None = None) -> list[dict]:
+          previous: Path | None = None,
+          same_mesh_reference: str | None = None) -> list[dict]:
     """One row per variant, in ``VARIANTS``' order (measures cached in each case).
 
     A variant measured in ``cases`` gets a fresh row and, once finished, is
@@ -450,7 +463,11 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
     the archive, where it was measured with the same overrides and window,
     or else keeps its row of the ``previous`` table; so a study resumed in
     a new work folder loses nothing it measured before. The errors are
-    against the reference, from its case or from the archive.
+    against the reference, from its case or from the archive; with a
+    ``same_mesh_reference`` (a finer-stepped run on a coarser mesh than the
+    reference), the variants on its mesh also get their errors against it
+    (columns ``*_same_mesh``): the error of the step, loop and model
+    settings alone, without the mesh's.
     """
     measured = {}
     for name in names:
@@ -487,8 +504,11 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
         if archive is not None:
             compared[name].save(archive)
 
-    if reference in finished:
-        compare(reference)
+    if same_mesh_reference == reference:
+        same_mesh_reference = None
+    for name in (reference, same_mesh_reference):
+        if name in finished:
+            compare(name)
     for name in VARIANTS:
         # the archived run stands in for one not run here or stopped part-way
         # on a rerun; a rerun that finished or failed replaces it
@@ -504,10 +524,10 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
             raise ValueError(f"--window-start {window_start} differs from the archived"
                              f" reference's ({run.window_start}, {archive}): rerun the"
                              " reference or use its window")
-    ref = compared.get(reference)
-    # the finished runs measured here: compared with the reference, and archived
+    ref, mesh_ref = compared.get(reference), compared.get(same_mesh_reference)
+    # the finished runs measured here: compared with the references, and archived
     for name in finished:
-        if name not in compared and (ref is not None or archive is not None):
+        if name not in compared and (ref or mesh_ref or archive) is not None:
             compare(name)
     earlier = {r["variant"]: typed_row(r) for r in read_table(previous)} \
         if previous and previous.exists() else {}
@@ -535,8 +555,12 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
                                                           "overrides")}}
         if ref is not None and name in compared:
             row.update(errors(compared[name], ref))
-            row["within_tolerance"] = (row["healthy"] and row["lacey_window_error"] <= LACEY_TOL
-                                       and row["map_l1_rel"] <= MAP_TOL)
+            row["within_tolerance"] = within_tolerance(row)
+        if (mesh_ref is not None and name in compared
+                and compared[name].mesh.n_cells == mesh_ref.mesh.n_cells):
+            same = errors(compared[name], mesh_ref)
+            row.update({k + SAME_MESH: same[k] for k in SAME_MESH_KEYS})
+            row["within_tolerance" + SAME_MESH] = within_tolerance(row, SAME_MESH)
         if study is not None and "error" not in m:
             same_day = study.get("measured_on") == m["measured_on"]
             row["speed_up_vs_study"] = (study["wall_s_per_rev"] / m["wall_s_per_rev"]
@@ -549,24 +573,42 @@ def _number(text: str, fmt: str) -> str:
     return format(float(text), fmt) if text not in ("", None) else "-"
 
 
+#: the README table's columns: (header, CSV column, format; "" for text)
+MARKDOWN_COLUMNS = (
+    ("variant", "variant", ""), ("cells", "cells", ""), ("ranks", "ranks", ""),
+    ("wall s / rev", "wall_s_per_rev", ".0f"), ("peak memory [MB]", "peak_memory_mb", ".0f"),
+    ("speed-up over the study's dt", "speed_up_vs_study", ".1f"),
+    ("Lacey error (window)", "lacey_window_error", ".3f"),
+    ("Lacey error (horizon)", "lacey_error", ".3f"), ("map L1 (window)", "map_l1_rel", ".3f"),
+    ("angle error [deg]", "angle_error_deg", ".2f"),
+    ("active layer error [mm]", "active_layer_error_mm", ".2f"), ("healthy", "healthy", ""),
+    ("within tolerance", "within_tolerance", ""),
+)
+#: and those of the errors against the same mesh's reference, where the table has them
+SAME_MESH_COLUMNS = (
+    ("Lacey error, same mesh", "lacey_window_error" + SAME_MESH, ".3f"),
+    ("map L1, same mesh", "map_l1_rel" + SAME_MESH, ".3f"),
+    ("angle error, same mesh [deg]", "angle_error_deg" + SAME_MESH, ".2f"),
+    ("within tolerance, same mesh", "within_tolerance" + SAME_MESH, ""),
+)
+
+
 def markdown(table: Path) -> str:
     """The README's table of a study's CSV: costs, errors, health, verdict."""
     from postprocess.tables import markdown_table
 
     rows = read_table(table)
-    return markdown_table(
-        ["variant", "cells", "ranks", "wall s / rev", "peak memory [MB]", "speed-up over the study's dt",
-         "Lacey error (window)",
-         "Lacey error (horizon)", "map L1 (window)", "angle error [deg]",
-         "active layer error [mm]", "healthy", "within tolerance", "measured on"],
-        [[r["variant"], r["cells"], r.get("ranks") or "1", _number(r["wall_s_per_rev"], ".0f"),
-          _number(r.get("peak_memory_mb", ""), ".0f"),
-          _number(r.get("speed_up_vs_study", ""), ".1f"),
-          _number(r.get("lacey_window_error", ""), ".3f"),
-          _number(r.get("lacey_error", ""), ".3f"), _number(r.get("map_l1_rel", ""), ".3f"),
-          _number(r.get("angle_error_deg", ""), ".2f"),
-          _number(r.get("active_layer_error_mm", ""), ".2f"), r.get("healthy", ""),
-          r.get("within_tolerance", ""), r.get("measured_on", "") or "-"] for r in rows])
+    columns = [*MARKDOWN_COLUMNS,
+               *(SAME_MESH_COLUMNS if any(r.get("map_l1_rel" + SAME_MESH) for r in rows) else ()),
+               ("measured on", "measured_on", "")]
+
+    def cell(row: dict, key: str, fmt: str) -> str:
+        if key == "ranks":
+            return row.get(key) or "1"     # rows measured before ranks were recorded
+        return _number(row.get(key, ""), fmt) if fmt else (row.get(key, "") or "-")
+
+    return markdown_table([c[0] for c in columns],
+                          [[cell(r, key, fmt) for _, key, fmt in columns] for r in rows])
 
 
 #: the measures :func:`diff` compares between two tables of the same variants
@@ -607,6 +649,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--reference", default=REFERENCE,
                         help="the variant the errors are measured against (default: %(default)s;"
                              " another, finer-run variant while that one is not finished)")
+    parser.add_argument("--same-mesh-reference", default=SAME_MESH_REFERENCE,
+                        help="a finer-stepped run on the scenes' mesh: the variants on that mesh"
+                             " also get their errors against it (default: %(default)s)")
     parser.add_argument("--horizon", type=float, default=10.0, help="simulated seconds")
     parser.add_argument("--window-start", type=float, default=4.0,
                         help="start of the averaging window [s]")
@@ -639,10 +684,13 @@ def main(argv: list[str] | None = None) -> int:
     args.archive = args.archive or args.output.with_name(args.output.stem + "_compared")
     # the restart archives of the variants stopped part-way (cases.restart)
     runs = args.output.with_name(args.output.stem + "_runs")
-    unknown = [n for n in [*(args.only or []), *args.rerun, args.reference] if n not in VARIANTS]
+    unknown = [n for n in [*(args.only or []), *args.rerun, args.reference,
+                           *([args.same_mesh_reference] if args.same_mesh_reference else [])]
+               if n not in VARIANTS]
     if unknown:
         parser.error(f"unknown variant {unknown[0]!r}; known: {', '.join(VARIANTS)}")
-    names = [n for n in VARIANTS if not args.only or n in args.only or n == args.reference]
+    names = [n for n in VARIANTS if not args.only or n in args.only
+             or n in (args.reference, args.same_mesh_reference)]
     args.workdir.mkdir(parents=True, exist_ok=True)
     cases = {n: case_folder(args.workdir, n) for n in names}
 
@@ -662,7 +710,7 @@ def main(argv: list[str] | None = None) -> int:
     def report() -> None:
         try:
             rows = table(names, cases, args.window_start, args.reference, args.archive,
-                         args.output)
+                         args.output, args.same_mesh_reference)
         except ValueError as err:
             sys.exit(f"speed_error: {err}")
         if not rows:

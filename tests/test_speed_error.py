@@ -11,6 +11,7 @@ import sys
 import pytest
 
 import speed_error
+from cases.variants import case_folder
 from conftest import requires_openfoam
 
 
@@ -130,6 +131,17 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     assert abs((datetime.date.today() - ran).days) <= 1
     broken_row = next(line for line in table if line.startswith("| unknown scheme |"))
     assert "| - |" in broken_row
+    # against a second reference on the same mesh as well: the columns of
+    # the errors without the mesh's (here every variant is on one mesh)
+    names = list(speed_error.VARIANTS)
+    work = {n: case_folder(tmp_path / "work", n) for n in names}
+    both = {r["variant"]: r for r in speed_error.table(
+        names, work, 0.02, same_mesh_reference="fixed dt 2e-3")}
+    assert both["fixed dt 2e-3"]["map_l1_rel_same_mesh"] == 0.0
+    assert both[speed_error.REFERENCE]["lacey_window_error_same_mesh"] == pytest.approx(
+        float(cheap["lacey_window_error"]))
+    assert "map_l1_rel_same_mesh" not in both["unknown scheme"]
+    assert "map L1, same mesh" not in speed_error.markdown(out)    # not in that CSV
     # run again: nothing is re-run, the table is the same
     before = (tmp_path / "work" / "fixed_dt_2e_3" / "postProcessing" / "run_status.json").read_text()
     speed_error.main(argv)
