@@ -7,12 +7,16 @@ import datetime
 import json
 import math
 import sys
+from pathlib import Path
 
 import pytest
 
 import speed_error
 from cases.variants import case_folder
 from conftest import requires_openfoam
+
+#: the reference's case and archive folder name
+REF_FOLDER = case_folder(Path(), speed_error.REFERENCE).name
 
 
 def test_pareto_front_keeps_only_undominated_variants():
@@ -153,20 +157,20 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     # beside the table, a variant rerun there gets the same errors, the
     # failed one keeps its row
     archive = tmp_path / "table_compared"
-    for folder in ("reference__maxCo_0_1", "fixed_dt_2e_3"):
+    for folder in (REF_FOLDER, "fixed_dt_2e_3"):
         assert (archive / folder / "compared.json").exists()
         assert (archive / folder / "fields.npz").exists()
     assert not (archive / "unknown_scheme").exists()
     assert len(list(archive.glob("mesh_*.npz"))) == 1      # one mesh, kept once
     speed_error.main(["--workdir", str(tmp_path / "work2"), *argv[2:],
                       "--only", "fixed dt 2e-3"])
-    assert not (tmp_path / "work2" / "reference__maxCo_0_1").exists()
+    assert not (tmp_path / "work2" / REF_FOLDER).exists()
     assert not (tmp_path / "work2" / "fixed_dt_2e_3" / "postProcessing").exists()
     assert {r["variant"]: r for r in csv.DictReader(open(out))} == rows
     again = ["--workdir", str(tmp_path / "work2"), *argv[2:], "--only", "fixed dt 2e-3",
              "--rerun", "fixed dt 2e-3"]
     speed_error.main(again)
-    assert not (tmp_path / "work2" / "reference__maxCo_0_1").exists()
+    assert not (tmp_path / "work2" / REF_FOLDER).exists()
     rows2 = {r["variant"]: r for r in csv.DictReader(open(out))}
     assert list(rows2) == list(rows)
     assert rows2["unknown scheme"] == rows["unknown scheme"]
@@ -215,7 +219,7 @@ def test_a_stopped_study_writes_the_running_variant_and_starts_no_other(tmp_path
                                   out=str(tmp_path / "table.csv"))
     proc = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
-    log = work / "reference__maxCo_0_1" / "log.reactingMultiphaseEulerFoam"
+    log = work / REF_FOLDER / "log.reactingMultiphaseEulerFoam"
     stdout, stderr = stop_once_stepping(proc, log)
     assert proc.returncode == 1
     assert "Traceback" not in stderr, stderr
@@ -226,14 +230,14 @@ def test_a_stopped_study_writes_the_running_variant_and_starts_no_other(tmp_path
     assert any(p.name != "0" and p.name.replace(".", "").isdigit() for p in log.parent.iterdir())
     assert not (work / "second" / "postProcessing" / "run_status.json").exists()
     # packed, to resume in another checkout: restored there and run on
-    packed = tmp_path / "table_runs" / "reference__maxCo_0_1.tar.xz"
+    packed = tmp_path / "table_runs" / f"{REF_FOLDER}.tar.xz"
     assert packed.exists() and "commit it to resume" in stdout
     stopped_at, steps_before = status["sim_time"], status["steps_total"]
     script = STOPPED_STUDY.format(scripts=str(ROOT / "scripts"), work=str(tmp_path / "work2"),
                                   out=str(tmp_path / "table.csv"))
     proc = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
-    log = tmp_path / "work2" / "reference__maxCo_0_1" / "log.reactingMultiphaseEulerFoam"
+    log = tmp_path / "work2" / REF_FOLDER / "log.reactingMultiphaseEulerFoam"
     stdout, stderr = stop_once_stepping(proc, log)
     assert f"restored from {packed}, resumes from t = {stopped_at:g} s" in stdout, stdout
     status = json.loads((log.parent / "postProcessing" / "run_status.json").read_text())
