@@ -135,6 +135,12 @@ VARIANTS: dict[str, dict] = {
     "22000 cells": {"cells": 22000},
     # between the scenes' mesh and the fine one: how the mesh error falls
     "11000 cells": {"cells": 11000},
+    # towards the 20-fold goal: fewer outer correctors, more pressure
+    # correctors within each (one outer corrector alone misses the maps)
+    "1 outer corrector, 3 pressure correctors": {"n_outer_correctors": 1, "n_correctors": 3},
+    "1 outer corrector, 3 pressure correctors, maxDeltaT 1e-2": {
+        "n_outer_correctors": 1, "n_correctors": 3, "max_delta_t": 1e-2},
+    "2 outer correctors, 2 pressure correctors": {"n_outer_correctors": 2, "n_correctors": 2},
     # virtual mass of the solids in the air (the scenes have none)
     "virtual mass 0.5": {"virtual_mass_coefficient": 0.5},
 }
