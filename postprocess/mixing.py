@@ -211,12 +211,17 @@ def window_means(case_path: Path, start: float,
 
     NaN values (an index that could not be computed at a time) are left out;
     a column with none left, or a case without ``indices.csv``, is NaN.
-    ``case_path`` may also be an ``indices.csv`` itself. With ``interval``,
-    only the times on that write grid count (:func:`postprocess.io.on_write_grid`:
-    not the off-grid time a stopped run wrote).
+    ``case_path`` may also be an ``indices.csv`` itself. Only the times on
+    the write grid of ``interval`` count (:func:`postprocess.io.on_write_grid`:
+    not the off-grid time a stopped run wrote); ``interval`` None takes a
+    case folder's from its ``scene.json`` and, for a bare CSV, every time;
+    0 takes every time.
     """
     from postprocess.io import on_write_grid
 
+    scene = Path(case_path) / "scene.json"
+    if interval is None and scene.is_file():
+        interval = json.loads(scene.read_text()).get("write_interval")
     rows = [r for r in _index_rows(case_path) if r["time"] >= start - 1e-9]
     regular = set(on_write_grid([r["time"] for r in rows], interval))
     window = [r for r in rows if r["time"] in regular]

@@ -36,6 +36,7 @@ import math
 import sys
 from pathlib import Path
 
+from cases.scene import load_scene
 from postprocess.compare import montage
 from postprocess.io import CaseError, DrumCase
 from postprocess.mixing import FINAL_KEYS, final_indices, window_means
@@ -118,14 +119,17 @@ def fill_effect(rows: list[dict]) -> str:
             f" over {', '.join(sorted(fills))}")
 
 
-def _last_revolution_means(table: Path, revolutions: float, period: float) -> dict:
+def _last_revolution_means(table: Path, revolutions: float, period: float,
+                           interval: float | None = None) -> dict:
     """The means of an ``indices.csv`` (or a case's) over its last revolution, keyed ``*_last_rev``.
 
-    Empty before a revolution has run.
+    Over the regular writes every ``interval`` alone (a case's own by
+    default; :func:`postprocess.mixing.window_means`). Empty before a
+    revolution has run.
     """
     if not (math.isfinite(revolutions) and revolutions >= 1.0):
         return {}
-    means = window_means(table, (revolutions - 1.0) * period)
+    means = window_means(table, (revolutions - 1.0) * period, interval)
     return {k + LAST_REV: means[k] for k in means if k != "revolutions"}
 
 
@@ -135,8 +139,12 @@ def _last_revolution(summary_dir: Path, revolutions: float) -> dict:
     if not (table.exists() and summary.exists()):
         return {}
     record = json.loads(summary.read_text())
+    # summaries written before session 11 do not record the write interval:
+    # the scene table has the one they ran with (1 s for all five)
+    interval = (record.get("settings", {}).get("write_interval")
+                or load_scene(summary_dir.name).write_interval)
     return _last_revolution_means(table, revolutions,
-                                  record["simulated_time_s"] / record["revolutions"])
+                                  record["simulated_time_s"] / record["revolutions"], interval)
 
 
 def _ours(case_dir: Path) -> dict:

@@ -93,7 +93,8 @@ def summarize(case: Path, out: Path) -> dict:
                                            "friction_angle_fast", "friction_i0",
                                            "friction_pressure", "solid_hindrance_coefficient",
                                            "radial_model", "restitution", "fill",
-                                           "initial_state", "air_equation_of_state", "n_procs")},
+                                           "initial_state", "air_equation_of_state", "n_procs",
+                                           "write_interval")},
         "phases": scene["phases"],
     }
     indices = pp / "indices_summary.json"

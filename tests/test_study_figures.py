@@ -66,10 +66,17 @@ def test_a_summary_gives_the_last_revolution_means_of_a_scene_run_elsewhere(tmp_
         fh.write("time,revolutions,lacey,poole,radial_segregation,depth_small,depth_large\n")
         for t in range(0, 61):
             fh.write(f"{t},{t / 30},{0.9 if t >= 30 else 1.0},0.1,-0.05,0.02,0.018\n")
+            if t == 45:     # the off-grid time a stop wrote
+                fh.write("45.5,1.5167,0.0,0.1,-0.05,0.02,0.018\n")
+    # over the regular writes: the scene table's interval (1 s), where the
+    # summary does not record it
     means = _last_revolution(summary, 2.0)
     assert means["lacey_last_rev"] == pytest.approx(0.9)
     assert means["depth_small_last_rev"] == pytest.approx(0.02)
     assert _last_revolution(summary, 0.5) == {} and _last_revolution(tmp_path / "x", 2.0) == {}
+    (summary / "summary.json").write_text(json.dumps({"simulated_time_s": 60.0, "revolutions": 2.0,
+                                                       "settings": {"write_interval": 0.5}}))
+    assert _last_revolution(summary, 2.0)["lacey_last_rev"] == pytest.approx(0.9 * 31 / 32)
 
 
 @requires_openfoam

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import math
 
 import numpy as np
@@ -96,3 +97,10 @@ def test_window_means_leave_out_the_time_a_stopped_run_wrote_off_its_write_grid(
             w.writerow({"time": t, **{k: (0.0 if t == 7.355556 else 1.0) for k in INDEX_COLUMNS}})
     assert window_means(table, 7.0, 0.25)["lacey"] == 1.0
     assert window_means(table, 7.0)["lacey"] == pytest.approx(4 / 5)   # every written time
+    # a case folder's own write interval (its scene.json) unless told
+    case = tmp_path / "case"
+    (case / "postProcessing").mkdir(parents=True)
+    table.replace(case / "postProcessing" / "indices.csv")
+    (case / "scene.json").write_text(json.dumps({"write_interval": 0.25}))
+    assert window_means(case, 7.0)["lacey"] == 1.0
+    assert window_means(case, 7.0, 0)["lacey"] == pytest.approx(4 / 5)
