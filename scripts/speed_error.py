@@ -505,8 +505,15 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
     compared: dict[str, ComparedRun] = {}
 
     def compare(name: str) -> None:
-        compared[name] = ComparedRun.from_case(name, cases[name],
-                                               {**measured[name], "overrides": VARIANTS[name]})
+        record = {**measured[name], "overrides": VARIANTS[name]}
+        # archived with these measures already (an earlier report of this
+        # call of the script): read back rather than all its maps again
+        saved = ComparedRun.load(archive, name) if archive is not None else None
+        if saved is not None and (json.dumps(saved.measured, sort_keys=True)
+                                  == json.dumps(record, sort_keys=True)):
+            compared[name] = saved
+            return
+        compared[name] = ComparedRun.from_case(name, cases[name], record)
         if archive is not None:
             compared[name].save(archive)
 
