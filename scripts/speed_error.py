@@ -27,7 +27,8 @@ avalanche phases as much as settings; the reference's own snapshot-to-
 snapshot difference is printed as the noise floor.
 
 Costs: wall seconds per simulated revolution (one core per variant, two
-variants at a time on a two-core machine), steps, mean time step and the
+variants at a time on a two-core machine; a variant with ``n_procs`` runs
+on that many ranks, column ``ranks``), steps, mean time step and the
 solver's peak resident memory. Health as in ``scripts/stability.py``.
 
 A variant is ``healthy`` by the stability suite's checks (no NaN, packing,
