@@ -435,6 +435,11 @@ def plot(rows: list[dict], path: Path, reference: str = REFERENCE) -> Path:
                     color="C3" if on_front else ("C0" if r.get("healthy", True) else "grey"))
             ax.annotate(r["variant"], (r["wall_s_per_rev"], r[key]), fontsize=7,
                         xytext=(3, 3), textcoords="offset points")
+        # the same variants' errors without the mesh's, where the table has them
+        same = [r for r in pts if math.isfinite(r.get(key + SAME_MESH, math.nan))]
+        if same:
+            ax.plot([r["wall_s_per_rev"] for r in same], [r[key + SAME_MESH] for r in same],
+                    "o", mfc="none", color="C2", label="against the same mesh's finest step")
         if key == "map_l1_rel":
             line = sorted((r for r in pts if r["variant"] in front), key=lambda r: r["wall_s_per_rev"])
             ax.plot([r["wall_s_per_rev"] for r in line], [r[key] for r in line], "-", color="C3",
@@ -446,7 +451,7 @@ def plot(rows: list[dict], path: Path, reference: str = REFERENCE) -> Path:
             ax.axhline(tol, color="k", ls="--", label=f"tolerance {tol:g}")
         if pts:
             ax.set_xscale("log")
-        ax.set_xlabel("wall seconds per simulated revolution (one core)")
+        ax.set_xlabel("wall seconds per simulated revolution (one core, or the variant's ranks)")
         ax.set_ylabel(label)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=8)
