@@ -770,6 +770,22 @@ def main(argv: list[str] | None = None) -> int:
     failed = []
     stop = multiprocessing.Event()
 
+    def carry(name: str) -> None:
+        # a variant stopped part-way is packed, to resume in another
+        # checkout; with the times of its window thinned to the maps (the
+        # window means need them); a finished one no longer needs its pack
+        packed = runs / (cases[name].name + ".tar.xz")
+        if last_run(cases[name]).get("status") == "interrupted":
+            try:
+                said = carry_over(cases[name], packed, thinned_from=args.window_start)
+            except RestartError as err:
+                said = f"{name}: not packed: {err}"
+            if said:
+                print(said, flush=True)
+        elif reached_end(cases[name]) and packed.exists():
+            packed.unlink()
+            print(f"{name}: finished; its restart archive {packed} was removed", flush=True)
+
     def _stop(signum, _frame) -> None:
         # Stop cleanly: no new variant starts, and the running ones write
         # their time and stop (their own handlers), so that a rerun resumes.
@@ -792,25 +808,13 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{name}: {state} (log: {cases[name]})", flush=True)
                 if rc:
                     failed.append(name)
+                # packed before it is measured: packing reconstructs a
+                # decomposed run's newest times, which the measures need
+                carry(name)
                 report()
     finally:
         for sig, handler in handlers.items():
             signal.signal(sig, handler)
-    for name in to_run:
-        # a variant stopped part-way is packed, to resume in another
-        # checkout; with the times of its window thinned to the maps (the
-        # window means need them); a finished one no longer needs its pack
-        packed = runs / (cases[name].name + ".tar.xz")
-        if last_run(cases[name]).get("status") == "interrupted":
-            try:
-                said = carry_over(cases[name], packed, thinned_from=args.window_start)
-            except RestartError as err:
-                said = f"{name}: not packed: {err}"
-            if said:
-                print(said, flush=True)
-        elif reached_end(cases[name]) and packed.exists():
-            packed.unlink()
-            print(f"{name}: finished; its restart archive {packed} was removed", flush=True)
     if stop.is_set():
         print("stopped by a signal: the running variants wrote their time;"
               " run the script again to resume", flush=True)

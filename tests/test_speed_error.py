@@ -199,7 +199,7 @@ STOPPED_STUDY = """
 import sys
 sys.path.insert(0, {scripts!r})
 import speed_error
-speed_error.VARIANTS = {{speed_error.REFERENCE: {{"cells": 1400, "max_co": 0.25}},
+speed_error.VARIANTS = {{speed_error.REFERENCE: {{"cells": 1400, "max_co": 0.25, "n_procs": 2}},
                         "second": {{"cells": 1400}}}}
 sys.exit(speed_error.main(["--jobs", "1", "--workdir", {work!r}, "--horizon", "5",
                            "--write-interval", "0.02", "-o", {out!r}]))
@@ -229,6 +229,11 @@ def test_a_stopped_study_writes_the_running_variant_and_starts_no_other(tmp_path
     # the time it stopped at is written, for the rerun to resume from
     assert any(p.name != "0" and p.name.replace(".", "").isdigit() for p in log.parent.iterdir())
     assert not (work / "second" / "postProcessing" / "run_status.json").exists()
+    # measured once packed: the 2-rank run's newest times reconstructed
+    row = next(r for r in csv.DictReader(open(tmp_path / "table.csv"))
+               if r["variant"] == speed_error.REFERENCE)
+    assert row["status"] == "interrupted" and row["ranks"] == "2"
+    assert float(row["horizon_s"]) == pytest.approx(status["sim_time"], abs=1e-6)
     # packed, to resume in another checkout: restored there and run on
     packed = tmp_path / "table_runs" / f"{REF_FOLDER}.tar.xz"
     assert packed.exists() and "commit it to resume" in stdout
