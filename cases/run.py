@@ -291,6 +291,21 @@ def _set_start(case: Path, resume_from: float | None, end_time: float | None) ->
                 control["timePrecision"] = digits
 
 
+#: set by :func:`request_stop`: no solver is started after it
+_STOP_REQUESTED = False
+
+
+def request_stop(signum: int | None = None, _frame=None) -> None:
+    """A signal handler: :func:`run_case` starts no solver (and no further stretch) after it.
+
+    Installed by a pool's workers, so that a stop forwarded to one between
+    two solver runs (a write-grid stretch, a decomposition) ends its task
+    cleanly; during a solver run the run's own handler stops it.
+    """
+    global _STOP_REQUESTED
+    _STOP_REQUESTED = True
+
+
 def _commands(case: Path, solver: str, n_procs: int) -> tuple[list[list[str]], list[str]]:
     """(preparation commands, solver command)."""
     if n_procs <= 1:
@@ -471,6 +486,13 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
             if subprocess.run(c, cwd=case, stdout=log, stderr=subprocess.STDOUT).returncode:
                 raise RunError(f"{c[0]} failed, see {case / ('log.' + c[0])}")
 
+    if _STOP_REQUESTED:
+        status.status = "interrupted"
+        status.message = f"stopped by a signal before the solver started, at t = {status.sim_time:g} s"
+        status_path.write_text(json.dumps({**asdict(status), "revolutions": status.revolutions},
+                                          indent=2) + "\n")
+        print(f"{case.name}: {status.message}", file=sys.stderr)
+        return 1
     mode = "a" if resume_from is not None and log_path.exists() else "w"
     tail: list[str] = []
     t0 = time.monotonic()

@@ -80,7 +80,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from cases.restart import RestartError, carry_over, restore_scene
-from cases.run import last_run, reached_end, run_case
+from cases.run import last_run, reached_end, request_stop, run_case
 from cases.scene import load_scene
 from cases.variants import SESSION4_DEFAULTS, SESSION5_DEFAULTS, case_folder, prepare_case
 from postprocess.tables import read_table, typed_row, write_table
@@ -186,8 +186,11 @@ def _worker_init(stop) -> None:
     # handles it); a terminal's Ctrl-C reaches the parent, which forwards it
     global _STOP
     _STOP = stop
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    signal.signal(signal.SIGHUP, signal.SIG_DFL)
+    # outside a solver run (between write-grid stretches, decomposing) the
+    # signal only asks run_case not to start one: a worker killed by it
+    # would leave the pool waiting for its task forever
+    signal.signal(signal.SIGTERM, request_stop)
+    signal.signal(signal.SIGHUP, request_stop)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import gzip
 
+import pytest
+
 from cases.run import RotatingLog, _diagnose
+from conftest import requires_openfoam
 
 
 def test_rotating_log_gzips_whole_time_steps(tmp_path):
@@ -193,3 +196,25 @@ def test_a_second_driver_on_a_running_case_is_refused(tmp_path):
     # a driver that died leaves "running" behind: not a live driver any more
     with pytest.raises(RunError, match="no mesh"):
         run_case(case)
+
+
+@requires_openfoam
+@pytest.mark.openfoam
+def test_a_stop_requested_before_the_solver_starts_runs_nothing(tmp_path, monkeypatch):
+    """A pool worker's stop between two solver runs: the run is interrupted, not started."""
+    import json
+    import subprocess
+
+    import cases.run as run
+    from cases.generate import generate
+    from cases.scene import load_scene
+
+    case = generate(load_scene("size", cells=700, end_time=0.1, write_interval=0.05,
+                               stop_when_steady=False), tmp_path / "size")
+    subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
+    monkeypatch.setattr(run, "_STOP_REQUESTED", False)
+    run.request_stop()
+    assert run.run_case(case) == 1
+    status = json.loads((case / "postProcessing" / "run_status.json").read_text())
+    assert status["status"] == "interrupted" and "before the solver started" in status["message"]
+    assert not (case / "log.reactingMultiphaseEulerFoam").exists()
