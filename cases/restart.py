@@ -127,16 +127,14 @@ def pack(case: Path, archive: Path, thinned_from: float | None = None) -> Path:
 
 def _add_thinned(tar: tarfile.TarFile, case: Path, start: float, newest: float) -> None:
     """Add the times in [``start``, ``newest``) with only their solids fractions."""
-    import fnmatch
-
     from cases.run import _time_folder
-    from cases.storage import THIN_KEEP
+    from cases.storage import kept_when_thinned
 
     for t in written_times(case):
         if start - 1e-9 <= t < newest - 1e-9 and t > 0:
             folder = _time_folder(case, t)
             for field in sorted(folder.iterdir()):
-                if field.is_file() and any(fnmatch.fnmatch(field.name, k) for k in THIN_KEEP):
+                if field.is_file() and kept_when_thinned(field.name):
                     tar.add(field, arcname=f"{folder.name}/{field.name}")
 
 

@@ -37,6 +37,11 @@ class ThinReport:
     kept_whole: int       # times kept whole
 
 
+def kept_when_thinned(name: str, keep: tuple[str, ...] = THIN_KEEP) -> bool:
+    """Whether a field file called ``name`` stays in a thinned time."""
+    return any(fnmatch.fnmatch(name, pattern) for pattern in keep)
+
+
 def _time_folders(case: Path) -> list[tuple[float, Path]]:
     out = []
     for child in case.iterdir():
@@ -82,7 +87,7 @@ def thin_written_times(case: Path, whole_every: float, recent: float, keep_lates
             continue
         removed = False
         for item in d.iterdir():
-            if any(fnmatch.fnmatch(item.name, pattern) for pattern in keep):
+            if kept_when_thinned(item.name, keep):
                 continue
             freed += _size(item)
             shutil.rmtree(item) if item.is_dir() else item.unlink()
