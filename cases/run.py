@@ -106,7 +106,7 @@ class RunStatus:
     message: str = ""
     pid: int = 0                      # the driver's process, while running
     #: the solver's peak resident memory (VmHWM) over all invocations [MB];
-    #: serial runs only (in parallel the driver sees mpirun, not the ranks)
+    #: in parallel the sum of the ranks' peaks (mpirun's children)
     peak_memory_mb: float = math.nan
     log_tail: list[str] = field(default_factory=list)
 
@@ -227,8 +227,17 @@ def check_solver(solver: str) -> str:
     return path
 
 
-def _peak_memory_mb(pid: int) -> float:
-    """The peak resident memory of a running process, from /proc [MB]."""
+def _peak_memory_mb(pid: int, ranks_of: str | None = None) -> float:
+    """The peak resident memory of a running process, from /proc [MB].
+
+    With ``ranks_of`` (a solver's name), ``pid`` is an ``mpirun``: the sum
+    of the peaks of its descendants running that solver, its ranks (each
+    rank's own peak; they peak together, on the same steps).
+    """
+    if ranks_of is not None:
+        ranks = [r for r in _descendants(pid) if _command(r) == ranks_of[:15]]
+        peaks = [_peak_memory_mb(r) for r in ranks]
+        return sum(peaks) if peaks and all(math.isfinite(m) for m in peaks) else math.nan
     try:
         for line in open(f"/proc/{pid}/status"):
             if line.startswith("VmHWM:"):
@@ -236,6 +245,34 @@ def _peak_memory_mb(pid: int) -> float:
     except OSError:
         pass
     return math.nan
+
+
+def _descendants(pid: int) -> list[int]:
+    """Every process below ``pid`` (from /proc/<pid>/task/<tid>/children)."""
+    found, todo = [], [pid]
+    while todo:
+        parent = todo.pop()
+        try:
+            tasks = os.listdir(f"/proc/{parent}/task")
+        except OSError:
+            continue
+        for task in tasks:
+            try:
+                children = [int(c) for c in
+                            open(f"/proc/{parent}/task/{task}/children").read().split()]
+            except OSError:
+                continue
+            found += children
+            todo += children
+    return found
+
+
+def _command(pid: int) -> str:
+    """A process's name as the kernel keeps it (its first 15 characters)."""
+    try:
+        return open(f"/proc/{pid}/comm").read().strip()
+    except OSError:
+        return ""
 
 
 def _or_nan(x: float) -> float:
@@ -524,9 +561,10 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                     status.sim_time = float(m.group(1))
                     status.steps += 1
                     status.steps_total += 1
-                    if scene.n_procs == 1 and status.steps % 50 == 1:
-                        status.peak_memory_mb = max(_peak_memory_mb(proc.pid),
-                                                    status.peak_memory_mb, key=_or_nan)
+                    if status.steps % 50 == 1:
+                        status.peak_memory_mb = max(
+                            _peak_memory_mb(proc.pid, solver if scene.n_procs > 1 else None),
+                            status.peak_memory_mb, key=_or_nan)
                     continue
                 m = _DT.match(line)
                 if m:

@@ -185,12 +185,25 @@ def live_driver_pid(case: Path | str) -> int | None:
 
 
 class DrumCase:
-    """A generated drum case on disk: its scene, mesh, times and fields."""
+    """A generated drum case on disk: its scene, mesh, times and fields.
 
-    def __init__(self, path: Path | str):
+    Parameters
+    ----------
+    path : Path or str
+        The case folder.
+    keep : tuple of str, optional
+        Prefixes of the field names to keep in memory once read (e.g.
+        ``("alpha.",)``), for a caller that hands one case to several
+        measures reading the same fields: a 22000-cell case's window is
+        then parsed once rather than once per measure.
+    """
+
+    def __init__(self, path: Path | str, keep: tuple[str, ...] = ()):
         self.path = Path(path).resolve()
         if not self.path.is_dir():
             raise CaseError(f"no case directory {self.path}")
+        self.keep = tuple(keep)
+        self._kept: dict[tuple[str, float], np.ndarray] = {}
 
     @cached_property
     def scene(self) -> dict:
@@ -250,7 +263,11 @@ class DrumCase:
             self.times(complete_for=())
             names = self._time_names
         if time not in names:
-            raise CaseError(f"{self.path}: no written time {time:g}")
+            # a time read back from a table, rounded to its 8 digits
+            near = [t for t in names if abs(t - time) <= 1e-7 * max(1.0, abs(t))]
+            if not near:
+                raise CaseError(f"{self.path}: no written time {time:g}")
+            time = near[0]
         return self.path / names[time]
 
     def has_field(self, name: str, time: float) -> bool:
@@ -258,7 +275,20 @@ class DrumCase:
         return (self._time_dir(time) / name).is_file()
 
     def field(self, name: str, time: float) -> np.ndarray:
-        """Internal values of a field at a written time: (n,) or (n, 3)."""
+        """Internal values of a field at a written time: (n,) or (n, 3).
+
+        A field named by :attr:`keep` is read once; its array is shared, so
+        callers must not modify it in place.
+        """
+        if (name, time) in self._kept:
+            return self._kept[name, time]
+        arr = self._read_field(name, time)
+        if name.startswith(self.keep) and self.keep:
+            arr.setflags(write=False)
+            self._kept[name, time] = arr
+        return arr
+
+    def _read_field(self, name: str, time: float) -> np.ndarray:
         path = self._time_dir(time) / name
         if not path.exists():
             raise CaseError(f"{self.path}: field '{name}' missing at t = {time:g}")
@@ -275,3 +305,8 @@ class DrumCase:
         if arr.shape[0] != n:
             raise CaseError(f"{path}: {arr.shape[0]} values for {n} cells")
         return arr
+
+
+def as_case(case: "DrumCase | Path | str") -> DrumCase:
+    """``case`` itself when a :class:`DrumCase` (with what it keeps read), else the case there."""
+    return case if isinstance(case, DrumCase) else DrumCase(case)

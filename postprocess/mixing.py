@@ -25,7 +25,7 @@ import numpy as np
 
 from postprocess.bed import BedError, BedSampler
 from postprocess.indices import BED_THRESHOLD, WINDOW, MixingError, WindowMap, bed_samples, mixing_indices
-from postprocess.io import CaseError, DrumCase, rows_not_on_disk
+from postprocess.io import CaseError, DrumCase, as_case, rows_not_on_disk
 from postprocess.maps import time_series_plot
 from postprocess.segregation import phase_centroid, radial_segregation
 from postprocess.timeseries import fit_relaxation, steady_state_time
@@ -72,7 +72,7 @@ def small_and_large(case: DrumCase, phases: tuple[str, str] | None = None
     return a, b
 
 
-def mixing_report(case_path: Path, sampling: Sampling = Sampling(),
+def mixing_report(case_path: "Path | DrumCase", sampling: Sampling = Sampling(),
                   phases: tuple[str, str] | None = None, tol: float = 0.01,
                   out: TextIO | None = None, average_revolutions: float = 1.0) -> dict:
     """Compute and write the indices of every complete time; return the summary.
@@ -85,7 +85,7 @@ def mixing_report(case_path: Path, sampling: Sampling = Sampling(),
     if average_revolutions < 0:
         raise ValueError("parameter 'average_revolutions' must not be negative,"
                          f" got {average_revolutions}")
-    case = DrumCase(case_path)
+    case = as_case(case_path)
     a, b = small_and_large(case, phases)
     need = tuple(f"alpha.{p['name']}" for p in (a, b))
     times = case.times(complete_for=need)

@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from postprocess.bed import SURFACE_THRESHOLD, BedError, BedSampler, passive_rotation, solids_mass
-from postprocess.io import CaseError, DrumCase, on_times, rows_not_on_disk
+from postprocess.io import CaseError, DrumCase, as_case, on_times, rows_not_on_disk
 from postprocess.maps import select_times, time_series_plot, volume_fraction_map
 
 FREEBOARD = 0.01
@@ -155,7 +155,7 @@ def row_from_csv(record: dict[str, str]) -> BedRow:
                   rotation={p: float(record[f"passive_rotation_{p}"]) for p in phases})
 
 
-def report(case_path: Path, map_every: float = 0.5, maps: bool = True,
+def report(case_path: "Path | DrumCase", map_every: float = 0.5, maps: bool = True,
            out=None) -> list[BedRow]:
     """Measure every complete written time of a case and write CSV and PNGs.
 
@@ -163,7 +163,7 @@ def report(case_path: Path, map_every: float = 0.5, maps: bool = True,
     ``postProcessing/maps/alpha_<time>.png`` (every ``map_every`` revolutions
     and the last time). Returns the rows.
     """
-    case = DrumCase(case_path)
+    case = as_case(case_path)
     times = case.times(complete_for=tuple(f"alpha.{p}" for p in case.solid_phases))
     if not times:
         raise BedError(f"{case.path}: no complete written time to post-process")

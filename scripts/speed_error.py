@@ -5,8 +5,10 @@ Every variant is the ``size`` scene (175 and 1000 um at 1760 kg/m3, 15 %
 fill, 2 rpm, from a well-mixed bed at rest) with a few settings changed
 (``VARIANTS``): mesh, time step, pressure-velocity loop, model level,
 discretisation. Each runs ``--horizon`` simulated seconds and is compared
-with the reference run (``REFERENCE``: the 5456-cell mesh at maxCo 0.1) at
-the same times:
+with the reference run (``REFERENCE``: the 21824-cell mesh at maxCo 0.1, on
+2 ranks) at the same times, and those on the scenes' 5456-cell mesh also
+with that mesh's finest step (``SAME_MESH_REFERENCE``, maxCo 0.1; columns
+``*_same_mesh``), which leaves out the mesh's error:
 
 - ``lacey_error``: |Lacey - Lacey_ref| at the horizon, and
   ``lacey_window_error``: the same for the Lacey index averaged over the
@@ -87,7 +89,8 @@ from postprocess.tables import read_table, typed_row, write_table
 from stability import check, healthy
 
 SCENE = "size"
-REFERENCE = "reference: maxCo 0.1"
+#: the issue's reference: the 21824-cell mesh at maxCo 0.1, on 2 ranks
+REFERENCE = "22000 cells, maxCo 0.1"
 #: name -> overrides of the size scene, run in this order; the model and
 #: loop variants keep the time step of the scenes when the study started
 #: (maxCo 1, maxDeltaT 5e-3), "maxCo 1, maxDeltaT 5e-3". The reference and
@@ -98,11 +101,13 @@ REFERENCE = "reference: maxCo 0.1"
 #: step of 2e-4 s; 22000 cells: 5.5 times the step's cost), the ones to
 #: leave out when short of time (``--only``).
 VARIANTS: dict[str, dict] = {
-    # the issue's reference: the 21824-cell mesh at maxCo 0.1, on 2 ranks
-    # (about 4 h for 10 s, 7 h on one core); it resumes across checkouts
-    # from its run archive
-    "22000 cells, maxCo 0.1": {"cells": 22000, "max_co": 0.1, "n_procs": 2},
-    REFERENCE: {"max_co": 0.1},
+    # (about 4 h for 10 s on 2 ranks; it resumed across checkouts from its
+    # run archive)
+    REFERENCE: {"cells": 22000, "max_co": 0.1, "n_procs": 2},
+    # the finest step on the scenes' mesh (the reference until session 12):
+    # its errors are the mesh's, and the scenes' mesh variants' are also
+    # taken against it
+    "maxCo 0.1": {"max_co": 0.1},
     "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
     "maxCo 1, maxDeltaT 5e-3": {},
     "1 outer corrector": {"n_outer_correctors": 1},
@@ -148,7 +153,7 @@ VARIANTS: dict[str, dict] = {
 STUDY = "fixed dt 1e-3 (study)"
 #: the finest step on the scenes' mesh, while the reference is on a finer
 #: mesh (None: the reference is on the scenes' mesh)
-SAME_MESH_REFERENCE: str | None = None
+SAME_MESH_REFERENCE: str | None = "maxCo 0.1"
 #: The scene defaults a table is measured under (``--defaults``): the
 #: table's current defaults, or those of session 4 (cell-centred momentum,
 #: Schaeffer 40 deg from 0.35 on pf, a first step of 1e-3 s), under which
@@ -207,14 +212,20 @@ def _run(args: tuple[str, str, float]) -> tuple[str, int | None]:
 
 
 # ----------------------------------------------------------------- measures
-def measure(case: Path, window_start: float) -> dict:
-    """Costs, health and the compared quantities of one run variant."""
-    from postprocess.io import DrumCase, on_times, on_write_grid
+def measure(case: "Path | DrumCase", window_start: float) -> dict:
+    """Costs, health and the compared quantities of one run variant.
+
+    Given a :class:`postprocess.io.DrumCase` that keeps its ``alpha.*``
+    fields (as :func:`table` opens it), the health check, the bed table and the
+    indices share one reading of them, and so can :meth:`ComparedRun.from_case`.
+    """
+    from postprocess.io import as_case, on_times, on_write_grid
     from postprocess.mixing import mixing_report, window_means
     from postprocess.report import report
 
+    c = as_case(case)
+    case = c.path
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
-    c = DrumCase(case)
     sim, steps = status["sim_seconds_total"], status.get("steps_total", status["steps"])
     row = {
         "cells": c.mesh.n_cells, "ranks": int(c.scene.get("n_procs", 1)),
@@ -224,7 +235,7 @@ def measure(case: Path, window_start: float) -> dict:
         "steps": steps, "mean_dt_s": sim / steps if steps else math.nan,
         "peak_memory_mb": status.get("peak_memory_mb", math.nan),
     }
-    health = check(case)
+    health = check(c)
     row.update({k: health[k] for k in ("nan", "max_solids", "mass_drift", "theta_max")})
     row["healthy"] = status["status"] in ("finished", "interrupted") and healthy(health)
     # the regular writes alone: a stop and resume writes an off-grid time,
@@ -235,11 +246,11 @@ def measure(case: Path, window_start: float) -> dict:
                            interval)
     # the bed's measures from its table: a time thinned for the run archive
     # (cases.restart, thinned_from) keeps the row measured while it was whole
-    beds = [b for b in report(case, maps=False) if on_times(b.time, window)]
+    beds = [b for b in report(c, maps=False) if on_times(b.time, window)]
     angles = np.array([b.angle_deg for b in beds])
     layers = np.array([b.active_layer_mm for b in beds])
     n_angles = int(np.isfinite(angles).sum())
-    mixing_report(case)
+    mixing_report(c)
     indices = list(csv.DictReader(open(case / "postProcessing" / "indices.csv")))
     last = indices[-1]
     row.update({
@@ -298,14 +309,15 @@ class ComparedRun:
     snapshot_noise: float
 
     @classmethod
-    def from_case(cls, name: str, case: Path, measured: dict, lag: float = 1.0) -> "ComparedRun":
-        from postprocess.io import DrumCase
+    def from_case(cls, name: str, case: "Path | DrumCase", measured: dict,
+                  lag: float = 1.0) -> "ComparedRun":
+        from postprocess.io import as_case
 
-        c = DrumCase(case)
+        c = as_case(case)
         window, horizon = measured["window"], measured["horizon_s"]
         mesh = SimpleNamespace(n_cells=c.mesh.n_cells, centres=_as_archived(c.mesh.centres),
                                areas=_as_archived(c.mesh.areas))
-        run = cls(name, measured, Path(case), mesh, {"drum_diameter": c.scene["drum_diameter"]},
+        run = cls(name, measured, c.path, mesh, {"drum_diameter": c.scene["drum_diameter"]},
                   _compared_fields(c, list(window)) if window else {},
                   _compared_fields(c, horizon), math.nan)
         earlier = [t for t in window if t < horizon]
@@ -484,7 +496,12 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
     (columns ``*_same_mesh``): the error of the step, loop and model
     settings alone, without the mesh's.
     """
+    from postprocess.io import DrumCase
+
     measured = {}
+    # the cases measured here, keeping the solids fractions they read, for
+    # their comparison: a 21824-cell window is parsed once, not four times
+    opened: dict[str, DrumCase] = {}
     for name in names:
         case = cases[name]
         cache = case / "postProcessing" / "speed_error.json"
@@ -498,7 +515,8 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
                 or cached.get("version") != MEASURE_VERSION
                 or cached.get("window_start", window_start) != window_start):
             try:
-                cached = measure(case, window_start)
+                opened[name] = DrumCase(case, keep=("alpha.",))
+                cached = measure(opened[name], window_start)
             except (ValueError, RuntimeError, OSError) as err:  # e.g. diverged before a write
                 cached = {"status": json.loads(status.read_text())["status"], "error": str(err),
                           "healthy": False,
@@ -522,7 +540,7 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
                                   == json.dumps(record, sort_keys=True)):
             compared[name] = saved
             return
-        compared[name] = ComparedRun.from_case(name, cases[name], record)
+        compared[name] = ComparedRun.from_case(name, opened.pop(name, cases[name]), record)
         if archive is not None:
             compared[name].save(archive)
 
@@ -570,7 +588,7 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
             m = live
         else:
             if name in earlier:
-                rows.append(earlier[name])
+                rows.append(_costs_only(earlier[name], reference))
             continue
         row = {"variant": name, "reference": reference, "overrides": json.dumps(VARIANTS[name]),
                **{k: v for k, v in m.items() if k not in ("window", "centroid_small_mm",
@@ -589,6 +607,19 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
                                         if same_day else math.nan)
         rows.append(row)
     return rows
+
+
+def _costs_only(row: dict, reference: str) -> dict:
+    """An earlier table's row, without its errors if they were against another reference.
+
+    Its costs and health were measured and stand; its errors, against a
+    run that is no longer the reference, would mislead beside the others.
+    """
+    if row.get("reference") == reference:
+        return row
+    dropped = (*ERROR_KEYS, "within_tolerance", *(k + SAME_MESH for k in SAME_MESH_KEYS),
+               "within_tolerance" + SAME_MESH)
+    return {**{k: v for k, v in row.items() if k not in dropped}, "reference": ""}
 
 
 def _number(text: str, fmt: str) -> str:

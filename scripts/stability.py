@@ -43,7 +43,7 @@ from postprocess.tables import format_row, merge_table, read_table, write_table
 from cases.run import run_case
 from cases.scene import load_scene
 from cases.variants import case_folder, prepare_case
-from postprocess.io import DrumCase
+from postprocess.io import DrumCase, as_case
 from postprocess.logscan import case_bounds
 from postprocess.monitors import monitored_maxima, solids_volume_drift
 
@@ -94,9 +94,9 @@ DRIFT_LIMIT = 1e-6
 PACKING_MARGIN = 0.01
 
 
-def check(case: Path) -> dict:
+def check(case: "Path | DrumCase") -> dict:
     """Health of every written time of a run case, its monitors and its log."""
-    c = DrumCase(case)
+    c = as_case(case)
     times = c.times(complete_for=tuple(f"alpha.{p}" for p in c.solid_phases))
     alpha_max = float(c.scene["alpha_max"])
     nan, worst_pack, theta_max = False, 0.0, 0.0
@@ -121,14 +121,14 @@ def check(case: Path) -> dict:
         m0 = m0 or masses
         drift = max(drift, max(abs(masses[p] / m0[p] - 1) for p in masses))
     try:
-        drift = max(drift, *solids_volume_drift(case).values())
-        maxima = monitored_maxima(case)
+        drift = max(drift, *solids_volume_drift(c.path).values())
+        maxima = monitored_maxima(c.path)
         nan |= any(math.isnan(v) for v in maxima.values())
         theta_max = max([theta_max] + [v for f, v in maxima.items() if f.startswith("Theta.")])
     except FileNotFoundError:
         pass  # not run far enough for a monitor row: the written times are all there is
     try:
-        _, out = case_bounds(case)
+        _, out = case_bounds(c.path)
         steps_out = len({r.time for r in out})
         first_out = min((r.time for r in out), default=math.nan)
     except FileNotFoundError:

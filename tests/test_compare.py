@@ -75,3 +75,25 @@ def test_compare_and_montage_cli(coarse_case, tmp_path, capsys):
     assert (tmp_path / "d.png").stat().st_size > 0
     assert drum_post(["montage", str(coarse_case), str(a.path), "-o", str(tmp_path / "m.png")]) == 0
     assert (tmp_path / "m.png").stat().st_size > 0
+
+
+@requires_openfoam
+def test_a_case_keeps_the_fields_it_is_told_to_and_finds_a_rounded_time(coarse_case, tmp_path):
+    """``keep``: read once and shared read-only; a time rounded by a table still names its folder."""
+    base = DrumCase(coarse_case).field("alpha.particles", 0.0)
+    written = _with_field(coarse_case, tmp_path / "a", base, time="5.01682112").path
+    c = DrumCase(written, keep=("alpha.",))
+    first = c.field("alpha.particles", 5.01682112)
+    # changed on disk after the first read: a kept field is not read again
+    f = FoamFieldFile(written / "5.01682112" / "alpha.particles")
+    with f:
+        f.internal_field = np.zeros_like(base)
+    assert c.field("alpha.particles", 5.01682112) is first
+    assert not first.flags.writeable
+    assert np.array_equal(first, base)
+    # a case keeping nothing reads the file again
+    assert np.all(DrumCase(written).field("alpha.particles", 5.01682112) == 0.0)
+    # indices.csv writes 8 significant digits
+    assert np.all(DrumCase(written).field("alpha.particles", 5.0168211) == 0.0)
+    with pytest.raises(Exception, match="no written time 5.0169"):
+        DrumCase(written).field("alpha.particles", 5.0169)

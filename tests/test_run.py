@@ -218,3 +218,32 @@ def test_a_stop_requested_before_the_solver_starts_runs_nothing(tmp_path, monkey
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     assert status["status"] == "interrupted" and "before the solver started" in status["message"]
     assert not (case / "log.reactingMultiphaseEulerFoam").exists()
+
+
+def test_a_parallel_run_s_peak_memory_is_its_ranks_summed():
+    """mpirun's own memory is not the solver's: the ranks below it are found and summed."""
+    import subprocess
+    import time
+
+    from cases.run import _peak_memory_mb
+
+    # a stand-in for mpirun with two ranks: a shell with two children
+    launcher = subprocess.Popen(["sh", "-c", "sleep 30 & sleep 30 & wait"])
+    try:
+        for _ in range(50):
+            ranks = _peak_memory_mb(launcher.pid, ranks_of="sleep")
+            if ranks == ranks:          # both children listed
+                break
+            time.sleep(0.1)
+        one = _peak_memory_mb(launcher.pid)
+        assert ranks > 0 and one > 0
+        sleeps = [int(p) for p in open(f"/proc/{launcher.pid}/task/{launcher.pid}/children")
+                  .read().split()]
+        assert len(sleeps) == 2
+        assert ranks == pytest.approx(sum(_peak_memory_mb(p) for p in sleeps))
+        assert _peak_memory_mb(launcher.pid, ranks_of="noSuchSolver") != \
+            _peak_memory_mb(launcher.pid, ranks_of="noSuchSolver")       # NaN: no rank
+    finally:
+        subprocess.run(["pkill", "-P", str(launcher.pid)])     # the children first
+        launcher.kill()
+        launcher.wait()

@@ -62,6 +62,24 @@ def test_a_rerun_stopped_part_way_keeps_the_finished_row_it_reruns(tmp_path):
     assert failed["status"] == "diverged" and failed["wall_s_per_rev"] == 9.0
 
 
+def test_rows_measured_against_another_reference_keep_their_costs_not_their_errors(tmp_path):
+    """A new reference: a row not yet compared with it loses the old reference's errors."""
+    from postprocess.tables import write_table
+
+    previous = tmp_path / "table.csv"
+    measured = {"status": "finished", "wall_s_per_rev": 975.6, "healthy": True}
+    write_table(previous, [
+        {"variant": "maxCo 0.5", "reference": "an older reference", **measured,
+         "map_l1_rel": 0.028, "lacey_window_error": 0.004, "within_tolerance": True},
+        {"variant": "maxCo 0.25", "reference": speed_error.REFERENCE, **measured,
+         "map_l1_rel": 0.011}])
+    rows = {r["variant"]: r for r in speed_error.table([], {}, 4.0, previous=previous)}
+    old, current = rows["maxCo 0.5"], rows["maxCo 0.25"]
+    assert old["wall_s_per_rev"] == 975.6 and old["status"] == "finished"
+    assert "map_l1_rel" not in old and "within_tolerance" not in old and old["reference"] == ""
+    assert current["map_l1_rel"] == 0.011 and current["reference"] == speed_error.REFERENCE
+
+
 def test_the_speed_up_is_over_the_study_s_setting_run_the_same_day(tmp_path):
     from postprocess.tables import write_table
 
@@ -106,6 +124,7 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
         "unknown scheme": {**coarse, "alpha_scheme": "noSuchScheme"},
     })
     monkeypatch.setattr(speed_error, "STUDY", "fixed dt 2e-3")
+    monkeypatch.setattr(speed_error, "SAME_MESH_REFERENCE", None)
     out = tmp_path / "table.csv"
     argv = ["--workdir", str(tmp_path / "work"), "--horizon", "0.06", "--window-start",
             "0.02", "--write-interval", "0.02", "-o", str(out)]
@@ -201,6 +220,7 @@ sys.path.insert(0, {scripts!r})
 import speed_error
 speed_error.VARIANTS = {{speed_error.REFERENCE: {{"cells": 1400, "max_co": 0.25, "n_procs": 2}},
                         "second": {{"cells": 1400}}}}
+speed_error.SAME_MESH_REFERENCE = None
 sys.exit(speed_error.main(["--jobs", "1", "--workdir", {work!r}, "--horizon", "5",
                            "--write-interval", "0.02", "-o", {out!r}]))
 """
@@ -233,6 +253,7 @@ def test_a_stopped_study_writes_the_running_variant_and_starts_no_other(tmp_path
     row = next(r for r in csv.DictReader(open(tmp_path / "table.csv"))
                if r["variant"] == speed_error.REFERENCE)
     assert row["status"] == "interrupted" and row["ranks"] == "2"
+    assert float(row["peak_memory_mb"]) > 20          # its two ranks' peaks
     assert float(row["horizon_s"]) == pytest.approx(status["sim_time"], abs=1e-6)
     # packed, to resume in another checkout: restored there and run on
     packed = tmp_path / "table_runs" / f"{REF_FOLDER}.tar.xz"
