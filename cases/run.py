@@ -231,8 +231,8 @@ def _peak_memory_mb(pid: int, ranks_of: str | None = None) -> float:
     """The peak resident memory of a running process, from /proc [MB].
 
     With ``ranks_of`` (a solver's name), ``pid`` is an ``mpirun``: the sum
-    of the peaks of its descendants running that solver, its ranks (each
-    rank's own peak; they peak together, on the same steps).
+    of the peaks of its descendants running that solver, its ranks (an
+    upper bound of their joint peak, should they peak at different times).
     """
     if ranks_of is not None:
         ranks = [r for r in _descendants(pid) if _command(r) == ranks_of[:15]]

@@ -283,7 +283,7 @@ class DrumCase:
         if (name, time) in self._kept:
             return self._kept[name, time]
         arr = self._read_field(name, time)
-        if name.startswith(self.keep) and self.keep:
+        if name.startswith(self.keep):      # never, for keep=()
             arr.setflags(write=False)
             self._kept[name, time] = arr
         return arr

@@ -101,7 +101,7 @@ REFERENCE = "22000 cells, maxCo 0.1"
 #: step of 2e-4 s; 22000 cells: 5.5 times the step's cost), the ones to
 #: leave out when short of time (``--only``).
 VARIANTS: dict[str, dict] = {
-    # (about 4 h for 10 s on 2 ranks; it resumed across checkouts from its
+    # (4.6 wall hours for 10 s on 2 ranks, measured; it resumed across checkouts from its
     # run archive)
     REFERENCE: {"cells": 22000, "max_co": 0.1, "n_procs": 2},
     # the finest step on the scenes' mesh (the reference until session 12):

@@ -222,6 +222,7 @@ def test_a_stop_requested_before_the_solver_starts_runs_nothing(tmp_path, monkey
 
 def test_a_parallel_run_s_peak_memory_is_its_ranks_summed():
     """mpirun's own memory is not the solver's: the ranks below it are found and summed."""
+    import math
     import subprocess
     import time
 
@@ -232,7 +233,7 @@ def test_a_parallel_run_s_peak_memory_is_its_ranks_summed():
     try:
         for _ in range(50):
             ranks = _peak_memory_mb(launcher.pid, ranks_of="sleep")
-            if ranks == ranks:          # both children listed
+            if math.isfinite(ranks):    # both children listed
                 break
             time.sleep(0.1)
         one = _peak_memory_mb(launcher.pid)
@@ -241,8 +242,7 @@ def test_a_parallel_run_s_peak_memory_is_its_ranks_summed():
                   .read().split()]
         assert len(sleeps) == 2
         assert ranks == pytest.approx(sum(_peak_memory_mb(p) for p in sleeps))
-        assert _peak_memory_mb(launcher.pid, ranks_of="noSuchSolver") != \
-            _peak_memory_mb(launcher.pid, ranks_of="noSuchSolver")       # NaN: no rank
+        assert math.isnan(_peak_memory_mb(launcher.pid, ranks_of="noSuchSolver"))  # no rank
     finally:
         subprocess.run(["pkill", "-P", str(launcher.pid)])     # the children first
         launcher.kill()
