@@ -263,11 +263,12 @@ class DrumCase:
             self.times(complete_for=())
             names = self._time_names
         if time not in names:
-            # a time read back from a table, rounded to its 8 digits
+            # a time read back from a table written before its times kept
+            # full precision (8 digits); remembered, not looked up again
             near = [t for t in names if abs(t - time) <= 1e-7 * max(1.0, abs(t))]
             if not near:
                 raise CaseError(f"{self.path}: no written time {time:g}")
-            time = near[0]
+            names[time] = names[near[0]]
         return self.path / names[time]
 
     def has_field(self, name: str, time: float) -> bool:

@@ -132,7 +132,10 @@ def mixing_report(case_path: "Path | DrumCase", sampling: Sampling = Sampling(),
         w = csv.DictWriter(fh, fieldnames=keys)
         w.writeheader()
         for r in rows:
-            w.writerow({k: (f"{v:.8g}" if isinstance(v, float) else v) for k, v in r.items()})
+            # times at full precision (repr round-trips), so that a time read
+            # back names its folder exactly; the indices to 8 digits
+            w.writerow({k: (repr(v) if k == "time" else f"{v:.8g}")
+                        if isinstance(v, float) else v for k, v in r.items()})
     t = np.array([r["time"] for r in rows])
     series = {name: np.array([r.get(name, math.nan) for r in rows], dtype=float)
               for name in (*INDEX_NAMES, "radial_segregation", "depth_large")}

@@ -93,7 +93,7 @@ def test_a_case_keeps_the_fields_it_is_told_to_and_finds_a_rounded_time(coarse_c
     assert np.array_equal(first, base)
     # a case keeping nothing reads the file again
     assert np.all(DrumCase(written).field("alpha.particles", 5.01682112) == 0.0)
-    # indices.csv writes 8 significant digits
+    # tables written before times kept full precision rounded them to 8 digits
     assert np.all(DrumCase(written).field("alpha.particles", 5.0168211) == 0.0)
     with pytest.raises(Exception, match="no written time 5.0169"):
         DrumCase(written).field("alpha.particles", 5.0169)

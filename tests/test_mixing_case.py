@@ -82,6 +82,16 @@ def test_indices_cli_end_to_end(bidisperse_case, capsys):
     assert (pp / "indices.png").stat().st_size > 0
 
 
+def test_indices_keep_a_stop_time_at_full_precision(bidisperse_case, tmp_path):
+    """A time off the write grid (a stopped run's) comes back from indices.csv exactly."""
+    case = tmp_path / "stopped"
+    shutil.copytree(bidisperse_case, case, ignore=shutil.ignore_patterns("postProcessing"))
+    shutil.copytree(case / "120", case / "121.01682112")
+    assert drum_post(["indices", str(case)]) == 0
+    times = [r["time"] for r in csv.DictReader(open(case / "postProcessing" / "indices.csv"))]
+    assert times[-1] == "121.01682112"          # 8 significant digits gave 121.01682
+
+
 def test_cells_sampling_and_bad_options(bidisperse_case, capsys):
     assert drum_post(["indices", str(bidisperse_case), "--cells"]) == 0
     assert "the mesh cells" in capsys.readouterr().out
