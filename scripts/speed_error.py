@@ -648,6 +648,39 @@ SAME_MESH_COLUMNS = (
 )
 
 
+def cheapest(rows: list[dict], suffix: str = "") -> dict | None:
+    """The cheapest finished row within the tolerance (``suffix``: against which reference).
+
+    The default's choice: lowest wall seconds per revolution among the
+    finished rows whose ``within_tolerance<suffix>`` is true, the
+    references themselves left out; None when no row is within.
+    """
+    ok = [r for r in rows if r.get("status") == "finished"
+          and str(r.get("within_tolerance" + suffix, "")) == "True"
+          and r.get("variant") not in (r.get("reference"), SAME_MESH_REFERENCE)
+          and math.isfinite(float(r.get("wall_s_per_rev") or math.nan))]
+    return min(ok, key=lambda r: float(r["wall_s_per_rev"]), default=None)
+
+
+def verdict(rows: list[dict]) -> str:
+    """Which row the default takes, against the reference and on the same mesh, in words."""
+    lines = []
+    for suffix, against in (("", "the reference"),
+                            (SAME_MESH, "the same mesh's finest step")):
+        if not any(str(r.get("within_tolerance" + suffix, "")) for r in rows):
+            continue
+        best = cheapest(rows, suffix)
+        if best is None:
+            lines.append(f"- against {against}: no variant is within the tolerance")
+            continue
+        up = float(best.get("speed_up_vs_study") or math.nan)
+        lines.append(f"- against {against}: the cheapest within the tolerance is"
+                     f" {best['variant']!r}, {float(best['wall_s_per_rev']):.0f} wall s per"
+                     f" revolution" + (f", {up:.1f} times the study's fixed step measured the"
+                                       f" same day" if math.isfinite(up) else ""))
+    return "\n".join(lines)
+
+
 def markdown(table: Path) -> str:
     """The README's table of a study's CSV: costs, errors, health, verdict."""
     from postprocess.tables import markdown_table
@@ -662,8 +695,9 @@ def markdown(table: Path) -> str:
             return row.get(key) or "1"     # rows measured before ranks were recorded
         return _number(row.get(key, ""), fmt) if fmt else (row.get(key, "") or "-")
 
-    return markdown_table([c[0] for c in columns],
-                          [[cell(r, key, fmt) for _, key, fmt in columns] for r in rows])
+    return (markdown_table([c[0] for c in columns],
+                           [[cell(r, key, fmt) for _, key, fmt in columns] for r in rows])
+            + "\n\n" + verdict(rows) + "\n")
 
 
 #: the measures :func:`diff` compares between two tables of the same variants

@@ -98,6 +98,27 @@ def test_the_speed_up_is_over_the_study_s_setting_run_the_same_day(tmp_path):
     assert math.isnan(speed_up("2026-01-01"))     # another day's wall time: not compared
 
 
+def test_the_default_is_the_cheapest_finished_variant_within_the_tolerance():
+    """Neither a reference, nor an unfinished or out-of-tolerance row, is the default's choice."""
+    ref = speed_error.REFERENCE
+    rows = [{"variant": ref, "reference": ref, "status": "finished", "wall_s_per_rev": "9000",
+             "within_tolerance": "True"},
+            {"variant": "stopped", "reference": ref, "status": "interrupted",
+             "wall_s_per_rev": "10", "within_tolerance": "True"},
+            {"variant": "cheap, out", "reference": ref, "status": "finished",
+             "wall_s_per_rev": "100", "within_tolerance": "False",
+             "within_tolerance_same_mesh": "True"},
+            {"variant": "dear, within", "reference": ref, "status": "finished",
+             "wall_s_per_rev": "800", "within_tolerance": "True", "speed_up_vs_study": "4.75",
+             "within_tolerance_same_mesh": "True"}]
+    assert speed_error.cheapest(rows)["variant"] == "dear, within"
+    assert speed_error.cheapest(rows, speed_error.SAME_MESH)["variant"] == "cheap, out"
+    words = speed_error.verdict(rows)
+    assert "'dear, within', 800 wall s per revolution, 4.8 times the study's" in words
+    assert speed_error.cheapest(rows[:3]) is None
+    assert "no variant is within the tolerance" in speed_error.verdict(rows[:3])
+
+
 def test_variants_change_the_named_defaults_only():
     """--defaults session4 pins that session's scene defaults under every variant."""
     from cases.scene import load_scene
@@ -145,7 +166,7 @@ def test_study_tabulates_errors_and_records_a_failed_variant(tmp_path, monkeypat
     assert broken["status"] in ("diverged", "failed") and broken["map_l1_rel"] == ""
     assert out.with_suffix(".png").stat().st_size > 0
     # the README's table from the CSV: one row per variant, "-" where unmeasured
-    table = speed_error.markdown(out).splitlines()
+    table = [line for line in speed_error.markdown(out).splitlines() if line.startswith("|")]
     assert len(table) == 2 + 3
     assert table[0].startswith("| variant | cells | ranks | wall s / rev | peak memory [MB] |")
     # each measured row says the day it ran: wall times of other days are not comparable
