@@ -529,6 +529,8 @@ def table(names: list[str], cases: dict[str, Path], window_start: float,
         measured[name]["measured_on"] = datetime.fromtimestamp(
             status.stat().st_mtime).date().isoformat()
     finished = [n for n, m in measured.items() if m["status"] == "finished" and "error" not in m]
+    # only a finished run is compared: the others' solids fractions go now
+    opened = {n: c for n, c in opened.items() if n in finished}
     compared: dict[str, ComparedRun] = {}
 
     def compare(name: str) -> None:
