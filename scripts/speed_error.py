@@ -838,7 +838,12 @@ def main(argv: list[str] | None = None) -> int:
         prepare_case(scene, cases[name], meshed.get(scene.cells))
         meshed.setdefault(scene.cells, cases[name])
     failed = []
-    stop = multiprocessing.Event()
+    # workers from a fork server, not forked from this process: a fork
+    # taken while this process's threads hold a lock (the pool replaces a
+    # worker after each task, while the table is written) hung a worker
+    # on that lock for good (seen in the test suite)
+    context = multiprocessing.get_context("forkserver")
+    stop = context.Event()
 
     def carry(name: str) -> None:
         # a variant stopped part-way is packed, to resume in another
@@ -868,7 +873,7 @@ def main(argv: list[str] | None = None) -> int:
     handlers = {sig: signal.signal(sig, _stop)
                 for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)}
     try:
-        with multiprocessing.Pool(args.jobs, initializer=_worker_init, initargs=(stop,),
+        with context.Pool(args.jobs, initializer=_worker_init, initargs=(stop,),
                                   maxtasksperchild=1) as pool:
             for name, rc in pool.imap_unordered(
                     _run, [(n, str(cases[n]), args.horizon) for n in to_run]):
