@@ -653,15 +653,17 @@ SAME_MESH_COLUMNS = (
 def cheapest(rows: list[dict], suffix: str = "") -> dict | None:
     """The cheapest finished row within the tolerance (``suffix``: against which reference).
 
-    The default's choice: lowest wall seconds per revolution among the
-    finished rows whose ``within_tolerance<suffix>`` is true, the
-    references themselves left out; None when no row is within.
+    ``rows`` as :func:`postprocess.tables.read_table` reads them; the row
+    returned is typed (:func:`postprocess.tables.typed_row`). The default's
+    choice: lowest wall seconds per revolution among the finished rows
+    whose ``within_tolerance<suffix>`` is true, the references themselves
+    left out; None when no row is within.
     """
-    ok = [r for r in rows if r.get("status") == "finished"
-          and str(r.get("within_tolerance" + suffix, "")) == "True"
+    ok = [r for r in map(typed_row, rows) if r.get("status") == "finished"
+          and r.get("within_tolerance" + suffix) is True
           and r.get("variant") not in (r.get("reference"), SAME_MESH_REFERENCE)
-          and math.isfinite(float(r.get("wall_s_per_rev") or math.nan))]
-    return min(ok, key=lambda r: float(r["wall_s_per_rev"]), default=None)
+          and math.isfinite(r.get("wall_s_per_rev", math.nan))]
+    return min(ok, key=lambda r: r["wall_s_per_rev"], default=None)
 
 
 def verdict(rows: list[dict]) -> str:
@@ -669,15 +671,15 @@ def verdict(rows: list[dict]) -> str:
     lines = []
     for suffix, against in (("", "the reference"),
                             (SAME_MESH, "the same mesh's finest step")):
-        if not any(str(r.get("within_tolerance" + suffix, "")) for r in rows):
-            continue
+        if not any(r.get("within_tolerance" + suffix) for r in rows):
+            continue        # no row has errors against that reference
         best = cheapest(rows, suffix)
         if best is None:
             lines.append(f"- against {against}: no variant is within the tolerance")
             continue
-        up = float(best.get("speed_up_vs_study") or math.nan)
+        up = best.get("speed_up_vs_study", math.nan)
         lines.append(f"- against {against}: the cheapest within the tolerance is"
-                     f" {best['variant']!r}, {float(best['wall_s_per_rev']):.0f} wall s per"
+                     f" {best['variant']!r}, {best['wall_s_per_rev']:.0f} wall s per"
                      f" revolution" + (f", {up:.1f} times the study's fixed step measured the"
                                        f" same day" if math.isfinite(up) else ""))
     return "\n".join(lines)

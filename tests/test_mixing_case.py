@@ -13,6 +13,7 @@ import csv
 import json
 import math
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -85,7 +86,16 @@ def test_indices_cli_end_to_end(bidisperse_case, capsys):
 def test_indices_keep_a_stop_time_at_full_precision(bidisperse_case, tmp_path):
     """A time off the write grid (a stopped run's) comes back from indices.csv exactly."""
     case = tmp_path / "stopped"
-    shutil.copytree(bidisperse_case, case, ignore=shutil.ignore_patterns("postProcessing"))
+
+    def two_times(folder, names):
+        # the case with its first and last times alone: the indices of the
+        # other 29 are not what is tested
+        if Path(folder) != bidisperse_case:
+            return []
+        return [n for n in names if n == "postProcessing"
+                or (n.replace(".", "", 1).isdigit() and n not in ("0", "120"))]
+
+    shutil.copytree(bidisperse_case, case, ignore=two_times)
     shutil.copytree(case / "120", case / "121.01682112")
     assert drum_post(["indices", str(case)]) == 0
     times = [r["time"] for r in csv.DictReader(open(case / "postProcessing" / "indices.csv"))]
