@@ -63,7 +63,11 @@ FORMER = {"solid_drag_model": "solidSolidSyamlal", "solid_hindrance_coefficient"
 NEW = {"solid_drag_model": "solidSolidEffectiveViscosity", "solid_hindrance_coefficient": 0.0,
        "solid_drag_cd": 0.02, "segregation_stress_fraction": "sizeRatioPower", **PINNED}
 
-#: name -> (overrides of the size scene, cells or None for --cells)
+#: the dense-regime drag alone, for the density scenes (eq 7's collisional pressure)
+DENSE_DRAG = {"solid_drag_model": "solidSolidEffectiveViscosity",
+              "solid_hindrance_coefficient": 0.0, "solid_drag_cd": 0.02}
+
+#: name -> (overrides of the scene, cells or None for --cells)
 VARIANTS: dict[str, tuple[dict, int | None]] = {
     "former default (hindrance 1e5)": (FORMER, None),
     "hindrance off": ({**FORMER, "solid_hindrance_coefficient": 0.0}, None),
@@ -123,9 +127,27 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
         {**NEW, "collisional_pressure": "mixture"}, 5500),
     "scaled drum, dense closures, no segregation force": (
         {**NEW, "solid_drag_cd": 0.2, "segregation_stress_fraction": "none"}, 2000),
+    # the scene table's own closures (the size scenes' default) on the three
+    # meshes, and the scaled drum's sensitivity to the stress fraction's kappa
+    "default closures": ({}, None),
+    "default closures, 5456 cells": ({}, 5500),
+    "default closures, 21824 cells": ({}, 22000),
+    "scaled drum, default closures, kappa 0.5": ({"segregation_kappa": 0.5}, 2000),
+    "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
+    # the density scenes (one size: no size-segregation force) under their
+    # own closures (the hindrance lock) and under the dense-regime drag
+    "scaled density, scene closures": ({}, 2000),
+    "scaled density, dense drag": (DENSE_DRAG | {"solid_drag_cd": 0.2}, 2000),
+    "scaled density, dense drag, mixture collisional pressure": (
+        DENSE_DRAG | {"solid_drag_cd": 0.2, "collisional_pressure": "mixture"}, 2000),
+    "density scene, dense drag": (DENSE_DRAG, None),
+    "density scene, dense drag, mixture collisional pressure": (
+        DENSE_DRAG | {"collisional_pressure": "mixture"}, None),
 }
 #: the scene of the variants that do not run the size scene
-SCENE_OF = {name: "scaled_size" for name in VARIANTS if name.startswith("scaled drum")}
+SCENE_OF = {name: scene for name in VARIANTS
+            for prefix, scene in (("scaled drum", "scaled_size"), ("scaled density", "scaled_density"),
+                                  ("density scene", "density")) if name.startswith(prefix)}
 
 
 STUDY = Study({name: overrides for name, (overrides, _) in VARIANTS.items()})

@@ -106,6 +106,10 @@ Foam::RASModels::multiSolidKineticTheoryModel::multiSolidKineticTheoryModel
     mixtureFrictionStress_(readFrictionStress(coeffDict_)),
     mixtureCollisionalPressure_(readCollisionalPressure(coeffDict_)),
     writeFields_(coeffDict_.lookupOrDefault<Switch>("writeFields", false)),
+    cachePressurePrime_
+    (
+        coeffDict_.lookupOrDefault<Switch>("cachePressurePrime", true)
+    ),
 
     Theta_
     (
@@ -671,8 +675,118 @@ Foam::RASModels::multiSolidKineticTheoryModel::frictionalPressurePrime() const
 }
 
 
+Foam::labelList
+Foam::RASModels::multiSolidKineticTheoryModel::fieldStamp() const
+{
+    const UPtrList<const multiSolidKineticTheoryModel> solids(this->solids());
+    labelList stamp(3*solids.size());
+    forAll(solids, n)
+    {
+        stamp[3*n] = solids[n].alpha_.eventNo();
+        stamp[3*n + 1] = solids[n].Theta_.eventNo();
+        stamp[3*n + 2] = solids[n].Ps_.eventNo();
+    }
+    return stamp;
+}
+
+
+template<class Compute>
+Foam::tmp<Foam::volScalarField>
+Foam::RASModels::multiSolidKineticTheoryModel::cached
+(
+    autoPtr<volScalarField>& cache,
+    labelList& stamp,
+    const word& name,
+    const Compute& compute
+) const
+{
+    if (!cachePressurePrime_)
+    {
+        return compute();
+    }
+
+    labelList now(fieldStamp());
+    if (!cache.valid() || stamp != now)
+    {
+        cache.reset
+        (
+            new volScalarField
+            (
+                IOobject
+                (
+                    IOobject::groupName(name + "Cache", phase_.name()),
+                    mesh_.time().timeName(),
+                    mesh_,
+                    IOobject::NO_READ,
+                    IOobject::NO_WRITE,
+                    false
+                ),
+                compute()
+            )
+        );
+        stamp.transfer(now);
+    }
+
+    return tmp<volScalarField>
+    (
+        new volScalarField
+        (
+            IOobject
+            (
+                IOobject::groupName(name, phase_.name()),
+                mesh_.time().timeName(),
+                mesh_,
+                IOobject::NO_READ,
+                IOobject::NO_WRITE,
+                false
+            ),
+            cache()
+        )
+    );
+}
+
+
 Foam::tmp<Foam::volScalarField>
 Foam::RASModels::multiSolidKineticTheoryModel::contactPressure() const
+{
+    return cached
+    (
+        contactPressure_,
+        contactPressureStamp_,
+        "pContact",
+        [this]() { return calcContactPressure(); }
+    );
+}
+
+
+Foam::tmp<Foam::volScalarField>
+Foam::RASModels::multiSolidKineticTheoryModel::collisionalPressurePrime() const
+{
+    return cached
+    (
+        collisionalPPrime_,
+        collisionalPPrimeStamp_,
+        "collisionalPPrime",
+        [this]() { return calcCollisionalPressurePrime(); }
+    );
+}
+
+
+Foam::tmp<Foam::volScalarField>
+Foam::RASModels::multiSolidKineticTheoryModel::mixturePressurePrime() const
+{
+    return cached
+    (
+        mixturePPrime_,
+        mixturePPrimeStamp_,
+        "mixturePPrime",
+        [this]() { return calcMixturePressurePrime(); }
+    );
+}
+
+
+Foam::tmp<Foam::volScalarField>
+Foam::RASModels::multiSolidKineticTheoryModel::calcContactPressure() const
 {
     tmp<volScalarField> tp(frictionalPressure());
     const UPtrList<const multiSolidKineticTheoryModel> solids(this->solids());
@@ -709,7 +823,7 @@ Foam::RASModels::multiSolidKineticTheoryModel::lookup
 
 
 Foam::tmp<Foam::volScalarField>
-Foam::RASModels::multiSolidKineticTheoryModel::collisionalPressurePrime() const
+Foam::RASModels::multiSolidKineticTheoryModel::calcCollisionalPressurePrime() const
 {
     const UPtrList<const multiSolidKineticTheoryModel> solids(this->solids());
     const volScalarField& rho = phase_.rho();
@@ -733,7 +847,7 @@ Foam::RASModels::multiSolidKineticTheoryModel::collisionalPressurePrime() const
 
 
 Foam::tmp<Foam::volScalarField>
-Foam::RASModels::multiSolidKineticTheoryModel::mixturePressurePrime() const
+Foam::RASModels::multiSolidKineticTheoryModel::calcMixturePressurePrime() const
 {
     const volScalarField alphasTot(alphas());
     tmp<volScalarField> tp

@@ -127,7 +127,16 @@ Description
     granular pressure are the Gidaspow/Lun forms only (the scenes need no
     others), written in place; the dilatation term of the dissipation is
     added; the frictional viscosity may act on the total pressure
-    (frictionPressure total), which v1912 has not.
+    (frictionPressure total), which v1912 has not. The pressure derivatives'
+    collisional parts, the mixture's pPrime part and the contact pressure are
+    kept between calls while the fields they are made of are unchanged
+    (cachePressurePrime, default on): every solid's pPrime and the solid
+    pairs' drag and lift models ask for them each corrector, and under
+    collisionalPressure mixture each solid's pPrime needs every solid's
+    collisional derivative. The fields are unchanged when the eventNo of
+    every solid's alpha, Theta and P_s is (OpenFOAM stamps a field at every
+    modification; the solids' density is constant, rhoConst); off, every
+    call recomputes, to the same bits.
 
 SourceFiles
     multiSolidKineticTheoryModel.C
@@ -226,6 +235,38 @@ class multiSolidKineticTheoryModel
 
             //- Write pPrime.<phase> at write times (writeFields, default off)
             Switch writeFields_;
+
+        // Caches of the pressure derivatives and the contact pressure
+
+            //- Keep them between calls (cachePressurePrime, default on)
+            Switch cachePressurePrime_;
+
+            //- The fields' stamps when each cache was filled
+            mutable labelList collisionalPPrimeStamp_;
+            mutable labelList mixturePPrimeStamp_;
+            mutable labelList contactPressureStamp_;
+
+            mutable autoPtr<volScalarField> collisionalPPrime_;
+            mutable autoPtr<volScalarField> mixturePPrime_;
+            mutable autoPtr<volScalarField> contactPressure_;
+
+            //- The eventNo of every solid's alpha, Theta and P_s
+            labelList fieldStamp() const;
+
+            //- A copy of the cache, refilled by compute when its stamp is old
+            template<class Compute>
+            tmp<volScalarField> cached
+            (
+                autoPtr<volScalarField>& cache,
+                labelList& stamp,
+                const word& name,
+                const Compute& compute
+            ) const;
+
+            //- The uncached forms
+            tmp<volScalarField> calcCollisionalPressurePrime() const;
+            tmp<volScalarField> calcMixturePressurePrime() const;
+            tmp<volScalarField> calcContactPressure() const;
 
             //- d P_s/d alpha_s of this phase's collisional pressure, eq 7,
             //  along a change of alpha_s at fixed composition
