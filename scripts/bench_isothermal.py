@@ -70,10 +70,10 @@ OUTPUT = Path("docs/results/isothermal_bench.csv")
 WORKDIR = Path("run/iso_bench")
 
 
-def scene_of(isothermal: bool, cells: int, end: float, write_interval: float):
-    """The size scene with ``isothermal``, run to ``end``, written every ``write_interval``."""
-    return load_scene(SCENE, cells=cells, isothermal=isothermal, end_time=end,
-                      write_interval=write_interval, stop_when_steady=False)
+def scene_of(overrides: dict, cells: int, end: float, write_interval: float):
+    """The size scene with ``overrides``, run to ``end``, written every ``write_interval``."""
+    return load_scene(SCENE, cells=cells, end_time=end, write_interval=write_interval,
+                      stop_when_steady=False, **overrides)
 
 
 def _run(case: Path, end: float) -> None:
@@ -82,22 +82,24 @@ def _run(case: Path, end: float) -> None:
         return
     if run_case(case, end_time=end, progress_every=60, out=io.StringIO()) != 0:
         status = run_status(case)
-        raise SystemExit(f"bench_isothermal: {case} {status.get('status')}:"
+        raise SystemExit(f"{Path(sys.argv[0]).name}: {case} {status.get('status')}:"
                          f" {status.get('message')}")
 
 
-def start_case(workdir: Path, cells: int, start: float) -> Path:
-    """The shared start: the size scene (``isothermal = false``) run from rest to ``start``."""
-    case = prepare_case(scene_of(False, cells, start, start), workdir / "start")
+def start_case(workdir: Path, cells: int, start: float, overrides: dict | None = None) -> Path:
+    """The shared start: the size scene with ``overrides`` (default: ``isothermal = false``)
+    run from rest to ``start``."""
+    overrides = {"isothermal": False} if overrides is None else overrides
+    case = prepare_case(scene_of(overrides, cells, start, start), workdir / "start")
     _run(case, start)
     return case
 
 
-def run_variant(workdir: Path, folder: str, isothermal: bool, cells: int, start: float,
+def run_variant(workdir: Path, folder: str, overrides: dict, cells: int, start: float,
                 sim_time: float, origin: Path) -> Path:
     """One timed run: a case of the setting, its mesh and ``start`` time from ``origin``, run on."""
     end = start + sim_time
-    case = prepare_case(scene_of(isothermal, cells, end, sim_time), workdir / folder, origin)
+    case = prepare_case(scene_of(overrides, cells, end, sim_time), workdir / folder, origin)
     src = time_folder(origin, start)
     if not (case / src.name).is_dir():
         shutil.copytree(src, case / src.name)
@@ -174,7 +176,8 @@ def bench(cells: int, start: float, sim_time: float, repeats: int, workdir: Path
         for name, isothermal in VARIANTS.items():
             folder = f"{'isothermal' if isothermal else 'pure'}_{repeat}"
             build = library_build() if not reached_end(workdir / folder) else ""
-            case = run_variant(workdir, folder, isothermal, cells, start, sim_time, origin)
+            case = run_variant(workdir, folder, {"isothermal": isothermal}, cells, start,
+                               sim_time, origin)
             status = run_status(case)
             state = end_state(case, start, end)
             ref = ref or state

@@ -87,3 +87,28 @@ def test_bench_profile_times_the_solver_s_sections_without_touching_the_case(tmp
     assert "| pressure (p_rgh, GAMG) |" in out         # the README's grouped table
     with pytest.raises(SystemExit):
         main([str(case), "--sim-time", "0"])
+
+
+@pytest.mark.slow
+def test_bench_closures_costs_every_setting_from_one_start(tmp_path, capsys):
+    """scripts/bench_closures.py on the coarse mesh: each setting from the same
+    start, its CPU cost a revolution, and the ratios to the first setting's."""
+    from bench_closures import VARIANTS, main
+
+    out = tmp_path / "closures.csv"
+    assert main(["--cells", "1400", "--start", "0.02", "--sim-time", "0.02", "--repeats", "1",
+                 "--workdir", str(tmp_path / "work"), "-o", str(out)]) == 0
+    rows = list(csv.DictReader(open(out)))
+    assert [r["variant"] for r in rows] == list(VARIANTS)
+    assert all(int(r["steps"]) > 2 and float(r["cpu_s_per_rev"]) > 0 for r in rows)
+    assert float(rows[0]["cost_ratio"]) == pytest.approx(1.0)
+    # every setting started from the start case's written time
+    assert all((tmp_path / "work" / f"setting{k}_1" / "0.02").is_dir() for k in range(3))
+    assert "cost / the first's" in capsys.readouterr().out
+
+
+def test_bench_closures_refuses_a_bad_repeat_count():
+    from bench_closures import main
+
+    with pytest.raises(SystemExit):
+        main(["--repeats", "0"])
