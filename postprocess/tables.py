@@ -86,3 +86,19 @@ def markdown_table(columns: list[str], rows: list[list[str]]) -> str:
     lines += ["| " + " | ".join(row) + " |" for row in rows]
     return "\n".join(lines)
 
+
+
+def read_table_option(parser: "argparse.ArgumentParser", path: Path,
+                      option: str = "--output") -> list[dict[str, str]]:
+    """The rows of the table a command-line ``option`` names; a parser error if it is missing."""
+    if not Path(path).exists():
+        parser.error(f"parameter '{option}': no such table {path}")
+    return read_table(path)
+
+
+def require_positive(parser: "argparse.ArgumentParser", args: Any, *keys: str) -> None:
+    """A parser error naming the first of the options ``keys`` (attribute names) not above 0."""
+    for key in keys:
+        value = getattr(args, key)
+        if not value > 0:
+            parser.error(f"parameter '--{key.replace('_', '-')}' must be positive, got {value}")

@@ -30,16 +30,16 @@ Cases are kept in ``--workdir``: a second call reuses the finished runs.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from bench_isothermal import library_build, run_variant, start_case, step_costs
+from bench_isothermal import (library_build, parse_bench_arguments, run_variant, start_case,
+                              step_costs)
 from cases.run import reached_end
 from postprocess.io import DrumCase, run_status
-from postprocess.tables import markdown_table, read_table, write_table
+from postprocess.tables import markdown_table, read_table_option, write_table
 from segregation_study import FORMER
 
 OUTPUT = Path("docs/results/closures_bench.csv")
@@ -96,27 +96,11 @@ def markdown(rows: list[dict]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cells", type=int, default=5500)
-    parser.add_argument("--start", type=float, default=10.0,
-                        help="simulated time of the shared start [s] (run from rest once)")
-    parser.add_argument("--sim-time", type=float, default=3.0,
-                        help="simulated seconds each run covers from the start")
-    parser.add_argument("--repeats", type=int, default=2, help="runs of each setting")
-    parser.add_argument("--workdir", type=Path, default=WORKDIR)
-    parser.add_argument("-o", "--output", type=Path, default=OUTPUT)
-    parser.add_argument("--markdown", action="store_true",
-                        help="print the docs' table of --output, run nothing")
-    args = parser.parse_args(argv)
+    parser, args = parse_bench_arguments(argv, __doc__.splitlines()[0], start=10.0, sim_time=3.0,
+                                         workdir=WORKDIR, output=OUTPUT)
     if args.markdown:
-        if not args.output.exists():
-            parser.error(f"parameter '--output': no such table {args.output}")
-        print(markdown(read_table(args.output)))
+        print(markdown(read_table_option(parser, args.output)))
         return 0
-    for key in ("start", "sim_time", "repeats"):
-        if not getattr(args, key) > 0:
-            parser.error(f"parameter '--{key.replace('_', '-')}' must be positive,"
-                         f" got {getattr(args, key)}")
     rows = bench(args.cells, args.start, args.sim_time, args.repeats, args.workdir)
     write_table(args.output, rows)
     print()

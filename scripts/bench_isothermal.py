@@ -59,7 +59,7 @@ from cases.scene import load_scene
 from cases.variants import prepare_case
 from postprocess.compare import norms
 from postprocess.io import DrumCase, run_status, time_folder
-from postprocess.tables import markdown_table, read_table, write_table
+from postprocess.tables import markdown_table, read_table_option, require_positive, write_table
 from speed_measures import LACEY_TOL, MAP_TOL
 
 SCENE = "size"
@@ -229,30 +229,35 @@ def markdown(rows: list[dict]) -> str:
          f"max abs alpha ({' / '.join(phases)})", "T change [K]"], lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def parse_bench_arguments(argv: list[str] | None, description: str, *, start: float,
+                          sim_time: float, workdir: Path, output: Path
+                          ) -> tuple[argparse.ArgumentParser, argparse.Namespace]:
+    """The options of a benchmark of settings from one start (this one, bench_closures)."""
+    parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--cells", type=int, default=5500)
-    parser.add_argument("--start", type=float, default=5.0,
+    parser.add_argument("--start", type=float, default=start,
                         help="simulated time of the shared start [s] (run from rest once)")
-    parser.add_argument("--sim-time", type=float, default=1.0,
+    parser.add_argument("--sim-time", type=float, default=sim_time,
                         help="simulated seconds each run covers from the start")
     parser.add_argument("--repeats", type=int, default=2, help="runs of each setting")
-    parser.add_argument("--workdir", type=Path, default=WORKDIR,
+    parser.add_argument("--workdir", type=Path, default=workdir,
                         help="where the cases are kept (default: %(default)s)")
-    parser.add_argument("-o", "--output", type=Path, default=OUTPUT,
+    parser.add_argument("-o", "--output", type=Path, default=output,
                         help="the table (default: %(default)s)")
     parser.add_argument("--markdown", action="store_true",
                         help="print the docs' table of --output, run nothing")
     args = parser.parse_args(argv)
+    if not args.markdown:
+        require_positive(parser, args, "start", "sim_time", "repeats")
+    return parser, args
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser, args = parse_bench_arguments(argv, __doc__.splitlines()[0], start=5.0, sim_time=1.0,
+                                         workdir=WORKDIR, output=OUTPUT)
     if args.markdown:
-        if not args.output.exists():
-            parser.error(f"parameter '--output': no such table {args.output}")
-        print(markdown(read_table(args.output)))
+        print(markdown(read_table_option(parser, args.output)))
         return 0
-    for key in ("start", "sim_time", "repeats"):
-        if not getattr(args, key) > 0:
-            parser.error(f"parameter '--{key.replace('_', '-')}' must be positive,"
-                         f" got {getattr(args, key)}")
     rows = bench(args.cells, args.start, args.sim_time, args.repeats, args.workdir)
     write_table(args.output, rows)
     print()

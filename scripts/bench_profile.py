@@ -34,7 +34,7 @@ from pathlib import Path
 from foamlib import FoamFile
 
 from postprocess.io import time_folders
-from postprocess.tables import read_table, write_table
+from postprocess.tables import read_table_option, require_positive, write_table
 
 #: the case's own files a run needs, besides its newest time (it starts
 #: from that time, so 0/ is not among them)
@@ -178,14 +178,11 @@ def main(argv: list[str] | None = None) -> int:
                         help="print the grouped table of a CSV written before; run nothing")
     args = parser.parse_args(argv)
     if args.grouped:
-        if not args.grouped.exists():
-            parser.error(f"parameter '--grouped': no such CSV {args.grouped}")
-        print(grouped_markdown(read_table(args.grouped)))
+        print(grouped_markdown(read_table_option(parser, args.grouped, "--grouped")))
         return 0
     if args.case is None:
         parser.error("give the run CASE to profile, or --grouped CSV")
-    if args.sim_time <= 0:
-        parser.error(f"parameter '--sim-time' must be positive, got {args.sim_time}")
+    require_positive(parser, args, "sim_time")
     rows = profile(args.case, args.sim_time)
     keys = ("section", "calls", "total_s", "self_s", "share", "per_step_ms")
     if args.output:

@@ -54,7 +54,7 @@ from pathlib import Path
 from foamlib import FoamFile
 
 from bench_profile import copy_set_up, newest_whole
-from postprocess.tables import markdown_table, read_table, write_table
+from postprocess.tables import markdown_table, read_table_option, require_positive, write_table
 
 OUTPUT = Path("docs/results/profile_step.csv")
 #: the separator of perf report's fields (-t): in no C++ symbol
@@ -424,18 +424,14 @@ def main(argv: list[str] | None = None) -> int:
                         help="print the docs' tables of --output, run nothing")
     args = parser.parse_args(argv)
     if args.markdown:
-        if not args.output.exists():
-            parser.error(f"parameter '--output': no such table {args.output}")
-        rows = read_table(args.output)
+        rows = read_table_option(parser, args.output)
         for kind in KINDS:
             if any(r["kind"] == kind for r in rows):
                 print(f"{kind}:\n{markdown(rows, kind)}\n")
         return 0
     if args.case is None:
         parser.error("give the run CASE to profile, or --markdown")
-    for key in ("steps", "frequency", "top"):
-        if getattr(args, key) <= 0:
-            parser.error(f"parameter '--{key}' must be positive, got {getattr(args, key)}")
+    require_positive(parser, args, "steps", "frequency", "top")
     try:
         rows, facts = profile(args.case, args.steps, args.frequency, args.call_graph, args.top,
                               args.keep)
