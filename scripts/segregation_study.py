@@ -140,6 +140,10 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "scaled density, dense drag": (DENSE_DRAG | {"solid_drag_cd": 0.2}, 2000),
     "scaled density, dense drag, mixture collisional pressure": (
         DENSE_DRAG | {"solid_drag_cd": 0.2, "collisional_pressure": "mixture"}, 2000),
+    # the fill scenes (175 um CaCO3 and 1000 um Al2O3) under the default
+    "fill 10 %, default closures": ({}, None),
+    "fill 15 %, default closures": ({}, None),
+    "fill 20 %, default closures": ({}, None),
     "density scene, dense drag": (DENSE_DRAG, None),
     "density scene, dense drag, mixture collisional pressure": (
         DENSE_DRAG | {"collisional_pressure": "mixture"}, None),
@@ -147,7 +151,8 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
 #: the scene of the variants that do not run the size scene
 SCENE_OF = {name: scene for name in VARIANTS
             for prefix, scene in (("scaled drum", "scaled_size"), ("scaled density", "scaled_density"),
-                                  ("density scene", "density")) if name.startswith(prefix)}
+                                  ("density scene", "density"), ("fill 10 %", "fill10"),
+                                  ("fill 15 %", "fill15"), ("fill 20 %", "fill20")) if name.startswith(prefix)}
 
 
 STUDY = Study({name: overrides for name, (overrides, _) in VARIANTS.items()})
