@@ -196,6 +196,10 @@ class Scene:
     #: write the solid pair's closure fields (gammaDot, pContact, Kvisc,
     #: stressFraction, segregationForce) at the write times
     closure_diagnostics: bool = False
+    #: keep the solids' pressure derivatives and contact pressure between the
+    #: calls of a corrector (src/ cachePressurePrime): the same bits, fewer
+    #: evaluations; false recomputes them at every call (for benchmarks)
+    pressure_caches: bool = True
     #: C_vm of each solid in the air (reactingMultiphaseEulerFoam); 0: no
     #: virtual mass (the default: the air is 1/1500 of the grains' density)
     virtual_mass_coefficient: float = 0.0

@@ -9,7 +9,8 @@ eq 7's own collisional pressure, and the energy equations, which
 (``--cells``, the scenes' 5456-cell mesh by default) from rest to
 ``--start`` once under the default closures, then, from that written time,
 the same ``--sim-time`` simulated seconds under each setting of
-:data:`VARIANTS`, ``--repeats`` times each, alternating, one solver at a
+:data:`VARIANTS` (the last: the default without the library's pressure
+caches, ``pressure_caches = false``), ``--repeats`` times each, alternating, one solver at a
 time (the machine's other core may hold one other run; the solver's CPU
 seconds are the firmer measure).
 
@@ -49,6 +50,7 @@ VARIANTS: dict[str, dict] = {
     "former closures, energy equations (the issue's day)": {**FORMER, "isothermal": False},
     "former closures, isothermal": FORMER,
     "default closures": {},
+    "default closures, no pressure caches": {"pressure_caches": False},
 }
 
 

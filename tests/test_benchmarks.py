@@ -103,7 +103,8 @@ def test_bench_closures_costs_every_setting_from_one_start(tmp_path, capsys):
     assert all(int(r["steps"]) > 2 and float(r["cpu_s_per_rev"]) > 0 for r in rows)
     assert float(rows[0]["cost_ratio"]) == pytest.approx(1.0)
     # every setting started from the start case's written time
-    assert all((tmp_path / "work" / f"setting{k}_1" / "0.02").is_dir() for k in range(3))
+    assert all((tmp_path / "work" / f"setting{k}_1" / "0.02").is_dir()
+               for k in range(len(VARIANTS)))
     assert "cost / the first's" in capsys.readouterr().out
 
 

@@ -517,18 +517,13 @@ def test_friction_on_the_total_pressure(closure_case, closure_case_total_pressur
 @pytest.mark.slow
 def test_pressure_caches_change_no_bit(tmp_path, coarse_case):
     """The size scene on the coarse drum for 1 s from rest, with the pressure
-    caches (cachePressurePrime, the default) and without: every written field,
+    caches (pressure_caches, cachePressurePrime: the default) and without: every written field,
     pPrime and the contact pressure among them, the same to the bit."""
-    from foamlib import FoamFile
-
     ends = {}
     for cache in (True, False):
         case = _coarse_drum(tmp_path, f"cache_{cache}", coarse_case, "size", end_time=1.0,
                             write_interval=1.0, write_format="binary", closure_diagnostics=True,
-                            stop_when_steady=False)
-        for phase in ("small", "large"):
-            with FoamFile(case / "constant" / f"turbulenceProperties.{phase}") as f:
-                f["RAS"]["multiSolidKineticTheoryCoeffs"]["cachePressurePrime"] = cache
+                            stop_when_steady=False, pressure_caches=cache)
         run(["./Allrun"], case, "Allrun")
         ends[cache] = case / "1"
     names = sorted(p.name for p in ends[True].iterdir() if p.is_file())
