@@ -120,7 +120,10 @@ MULTIFLUID = [
      "run/segregation_study/scaled_drum__dense_closures__mixture_collisional_pressure",
      "scaled_size"),
     ("multi-fluid, former closures (hindrance lock)", "run/scaled_size", "scaled_size"),
-    ("multi-fluid, default closures", "run/scaled_density", "scaled_density"),
+    ("multi-fluid, scene closures (hindrance lock)",
+     "run/segregation_study/scaled_density__scene_closures", "scaled_density"),
+    ("multi-fluid, dense drag",
+     "run/segregation_study/scaled_density__dense_drag", "scaled_density"),
 ]
 
 def parse_model(text: str) -> ModelCase:
