@@ -530,3 +530,21 @@ def test_pressure_caches_change_no_bit(tmp_path, coarse_case):
     assert {"pPrime.small", "pContact.smallAndLarge", "alpha.small", "Theta.large"} <= set(names)
     differ = [n for n in names if (ends[True] / n).read_bytes() != (ends[False] / n).read_bytes()]
     assert not differ, f"the caches changed {differ}"
+
+
+@pytest.mark.parametrize("keyword", ["frictionPressure", "frictionStress", "collisionalPressure"])
+def test_a_bad_choice_keyword_stops_the_solver_naming_it(tmp_path, coarse_case, keyword):
+    """A hand-edited turbulenceProperties with a word that is neither choice:
+    the solver stops at start-up with the keyword, the word and the choices."""
+    import subprocess
+
+    from foamlib import FoamFile
+
+    case = _coarse_drum(tmp_path, keyword, coarse_case, "size", end_time=1e-3)
+    run(["cp", "-r", "0.orig", "0"], case, "cp")
+    with FoamFile(case / "constant" / "turbulenceProperties.small") as f:
+        f["RAS"]["multiSolidKineticTheoryCoeffs"][keyword] = "sideways"
+    proc = subprocess.run(["reactingMultiphaseEulerFoam"], cwd=case, capture_output=True,
+                          text=True)
+    assert proc.returncode != 0
+    assert f"{keyword} sideways is not one of (" in proc.stdout + proc.stderr

@@ -102,9 +102,9 @@ Foam::RASModels::multiSolidKineticTheoryModel::multiSolidKineticTheoryModel
     alphaMinFriction_("alphaMinFriction", dimless, coeffDict_),
     residualAlpha_("residualAlpha", dimless, coeffDict_),
     maxNut_("maxNut", dimViscosity, 1000, coeffDict_),
-    totalFrictionPressure_(readFrictionPressure(coeffDict_)),
-    mixtureFrictionStress_(readFrictionStress(coeffDict_)),
-    mixtureCollisionalPressure_(readCollisionalPressure(coeffDict_)),
+    totalFrictionPressure_(false),
+    mixtureFrictionStress_(false),
+    mixtureCollisionalPressure_(false),
     writeFields_(coeffDict_.lookupOrDefault<Switch>("writeFields", false)),
     cachePressurePrime_
     (
@@ -208,6 +208,8 @@ Foam::RASModels::multiSolidKineticTheoryModel::multiSolidKineticTheoryModel
         dimensionedScalar(dimPressure, Zero)
     )
 {
+    readChoices(coeffDict_);
+
     if (continuousPhaseName_ == phase_.name())
     {
         FatalIOErrorInFunction(coeffDict_)
@@ -413,57 +415,35 @@ Foam::dimensionedScalar Foam::RASModels::multiSolidKineticTheoryModel::ePair
 }
 
 
-bool Foam::RASModels::multiSolidKineticTheoryModel::readFrictionPressure
+bool Foam::RASModels::multiSolidKineticTheoryModel::readChoice
 (
-    const dictionary& dict
+    const dictionary& dict,
+    const word& keyword,
+    const word& off,
+    const word& on
 )
 {
-    const word pressure
-    (
-        dict.lookupOrDefault<word>("frictionPressure", "frictional")
-    );
-    if (pressure != "frictional" && pressure != "total")
+    const word choice(dict.lookupOrDefault<word>(keyword, off));
+    if (choice != off && choice != on)
     {
         FatalIOErrorInFunction(dict)
-            << "frictionPressure " << pressure
-            << " is not one of (frictional total)" << exit(FatalIOError);
+            << keyword << " " << choice << " is not one of ("
+            << off << " " << on << ")" << exit(FatalIOError);
     }
-    return pressure == "total";
+    return choice == on;
 }
 
 
-bool Foam::RASModels::multiSolidKineticTheoryModel::readFrictionStress
+void Foam::RASModels::multiSolidKineticTheoryModel::readChoices
 (
     const dictionary& dict
 )
 {
-    const word stress(dict.lookupOrDefault<word>("frictionStress", "phase"));
-    if (stress != "phase" && stress != "mixture")
-    {
-        FatalIOErrorInFunction(dict)
-            << "frictionStress " << stress
-            << " is not one of (phase mixture)" << exit(FatalIOError);
-    }
-    return stress == "mixture";
-}
-
-
-bool Foam::RASModels::multiSolidKineticTheoryModel::readCollisionalPressure
-(
-    const dictionary& dict
-)
-{
-    const word pressure
-    (
-        dict.lookupOrDefault<word>("collisionalPressure", "phase")
-    );
-    if (pressure != "phase" && pressure != "mixture")
-    {
-        FatalIOErrorInFunction(dict)
-            << "collisionalPressure " << pressure
-            << " is not one of (phase mixture)" << exit(FatalIOError);
-    }
-    return pressure == "mixture";
+    totalFrictionPressure_ =
+        readChoice(dict, "frictionPressure", "frictional", "total");
+    mixtureFrictionStress_ = readChoice(dict, "frictionStress", "phase", "mixture");
+    mixtureCollisionalPressure_ =
+        readChoice(dict, "collisionalPressure", "phase", "mixture");
 }
 
 
@@ -599,9 +579,7 @@ bool Foam::RASModels::multiSolidKineticTheoryModel::read()
         e_.readIfPresent(coeffDict());
         alphaMax_.readIfPresent(coeffDict());
         alphaMinFriction_.readIfPresent(coeffDict());
-        totalFrictionPressure_ = readFrictionPressure(coeffDict());
-        mixtureFrictionStress_ = readFrictionStress(coeffDict());
-        mixtureCollisionalPressure_ = readCollisionalPressure(coeffDict());
+        readChoices(coeffDict());
 
         radialModel_->read();
         frictionalStressModel_->read();

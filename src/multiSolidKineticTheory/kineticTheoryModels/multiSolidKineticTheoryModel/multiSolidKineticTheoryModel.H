@@ -215,23 +215,31 @@ class multiSolidKineticTheoryModel
             //- The frictional viscosity acts on pf + P_s instead of pf
             bool totalFrictionPressure_;
 
-            //- Read frictionPressure (frictional or total)
-            static bool readFrictionPressure(const dictionary& dict);
 
             //- The frictional viscosity from the mixture's pressure and
             //  mean diameter (frictionStress mixture) instead of the
             //  phase's pressure share and own diameter (phase)
             bool mixtureFrictionStress_;
 
-            //- Read frictionStress (phase or mixture)
-            static bool readFrictionStress(const dictionary& dict);
 
             //- pPrime's collisional part is the mixture's (collisionalPressure
             //  mixture) instead of the phase's own (phase)
             bool mixtureCollisionalPressure_;
 
-            //- Read collisionalPressure (phase or mixture)
-            static bool readCollisionalPressure(const dictionary& dict);
+
+            //- Read the two-word choice keyword (default off): whether it
+            //  is on; a fatal error naming it for any other word
+            static bool readChoice
+            (
+                const dictionary& dict,
+                const word& keyword,
+                const word& off,
+                const word& on
+            );
+
+            //- Read frictionPressure (frictional or total), frictionStress
+            //  and collisionalPressure (phase or mixture)
+            void readChoices(const dictionary& dict);
 
             //- Write pPrime.<phase> at write times (writeFields, default off)
             Switch writeFields_;
