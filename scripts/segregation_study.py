@@ -144,6 +144,16 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "fill 10 %, default closures": ({}, None),
     "fill 15 %, default closures": ({}, None),
     "fill 20 %, default closures": ({}, None),
+    # the mixture theory of Tripathi and Khakhar (2013): each solid takes its
+    # volume share of the contact pressure's gradient (volumeFraction: no
+    # partition force; the solver's composition part of p' grad(alpha_k)
+    # taken back), so the heavy grains sink by their excess weight
+    "density scene, mixture theory": (
+        DENSE_DRAG | {"segregation_stress_fraction": "volumeFraction",
+                      "collisional_pressure": "mixture"}, None),
+    "scaled density, mixture theory": (
+        DENSE_DRAG | {"solid_drag_cd": 0.2, "segregation_stress_fraction": "volumeFraction",
+                      "collisional_pressure": "mixture"}, 2000),
     "density scene, dense drag": (DENSE_DRAG, None),
     "density scene, dense drag, mixture collisional pressure": (
         DENSE_DRAG | {"collisional_pressure": "mixture"}, None),
