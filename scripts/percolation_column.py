@@ -148,7 +148,7 @@ def main(argv: list[str] | None = None) -> int:
     weight = float(np.sum(solids * rho * scene.gravity * dy))
     floor = float(field(settled, "pContact.smallAndLarge")[0])
     print(f"settled at {settled.name} s: contact pressure at the floor {floor:.1f} Pa,"
-          f" the bed's weight {weight:.1f} Pa per m2 (ratio {floor / weight:.2f})")
+          f" the bed's weight per floor area {weight:.1f} Pa (ratio {floor / weight:.2f})")
     # 2. percolate from the settled state
     end = args.settle + args.sim_time
     perc = column_case(args.workdir / "percolate", {**closures, "end_time": end,
