@@ -120,10 +120,12 @@ MULTIFLUID = [
      "run/segregation_study/scaled_drum__dense_closures__mixture_collisional_pressure",
      "scaled_size"),
     ("multi-fluid, former closures (hindrance lock)", "run/scaled_size", "scaled_size"),
-    ("multi-fluid, scene closures (hindrance lock)",
-     "run/segregation_study/scaled_density__scene_closures", "scaled_density"),
-    ("multi-fluid, dense drag",
-     "run/segregation_study/scaled_density__dense_drag", "scaled_density"),
+    # the density scenes' default: the size scenes' closures, which at one
+    # diameter are the mixture-theory variant
+    ("multi-fluid, default closures",
+     "run/segregation_study/scaled_density__mixture_theory", "scaled_density"),
+    ("multi-fluid, former closures (hindrance lock)",
+     "run/segregation_study/scaled_density__former_closures", "scaled_density"),
 ]
 
 def parse_model(text: str) -> ModelCase:

@@ -65,7 +65,8 @@ NEW = {"solid_drag_model": "solidSolidEffectiveViscosity", "solid_hindrance_coef
 
 #: the dense-regime drag alone, for the density scenes (eq 7's collisional pressure)
 DENSE_DRAG = {"solid_drag_model": "solidSolidEffectiveViscosity",
-              "solid_hindrance_coefficient": 0.0, "solid_drag_cd": 0.02}
+              "solid_hindrance_coefficient": 0.0, "solid_drag_cd": 0.02,
+              "segregation_stress_fraction": "none", "collisional_pressure": "phase"}
 
 #: name -> (overrides of the scene, cells or None for --cells)
 VARIANTS: dict[str, tuple[dict, int | None]] = {
@@ -134,9 +135,9 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "default closures, 21824 cells": ({}, 22000),
     "scaled drum, default closures, kappa 0.5": ({"segregation_kappa": 0.5}, 2000),
     "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
-    # the density scenes (one size: no size-segregation force) under their
-    # own closures (the hindrance lock) and under the dense-regime drag
-    "scaled density, scene closures": ({}, 2000),
+    # the density scenes (one size: no size-segregation force) under the
+    # former closures (the hindrance lock) and under the dense-regime drag
+    "scaled density, former closures": (FORMER, 2000),
     "scaled density, dense drag": (DENSE_DRAG | {"solid_drag_cd": 0.2}, 2000),
     "scaled density, dense drag, mixture collisional pressure": (
         DENSE_DRAG | {"solid_drag_cd": 0.2, "collisional_pressure": "mixture"}, 2000),
