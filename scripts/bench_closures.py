@@ -36,11 +36,10 @@ from pathlib import Path
 
 import numpy as np
 
-from bench_isothermal import (library_build, parse_bench_arguments, run_variant, start_case,
-                              step_costs)
+from bench_isothermal import bench_main, library_build, run_variant, start_case, step_costs
 from cases.run import reached_end
 from postprocess.io import DrumCase, run_status
-from postprocess.tables import markdown_table, read_table_option, write_table
+from postprocess.tables import markdown_table
 from segregation_study import FORMER
 
 OUTPUT = Path("docs/results/closures_bench.csv")
@@ -98,16 +97,8 @@ def markdown(rows: list[dict]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser, args = parse_bench_arguments(argv, __doc__.splitlines()[0], start=10.0, sim_time=3.0,
-                                         workdir=WORKDIR, output=OUTPUT)
-    if args.markdown:
-        print(markdown(read_table_option(parser, args.output)))
-        return 0
-    rows = bench(args.cells, args.start, args.sim_time, args.repeats, args.workdir)
-    write_table(args.output, rows)
-    print()
-    print(markdown(rows))
-    return 0
+    return bench_main(argv, __doc__.splitlines()[0], start=10.0, sim_time=3.0, workdir=WORKDIR,
+                      output=OUTPUT, run=bench, table=markdown)
 
 
 if __name__ == "__main__":

@@ -51,6 +51,7 @@ import re
 import shutil
 import sys
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
@@ -252,18 +253,29 @@ def parse_bench_arguments(argv: list[str] | None, description: str, *, start: fl
     return parser, args
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser, args = parse_bench_arguments(argv, __doc__.splitlines()[0], start=5.0, sim_time=1.0,
-                                         workdir=WORKDIR, output=OUTPUT)
+def bench_main(argv: list[str] | None, description: str, *, start: float, sim_time: float,
+               workdir: Path, output: Path, run: Callable[..., list[dict]],
+               table: Callable[[list[dict]], str], footer: str = "") -> int:
+    """A settings benchmark's command line: run (or, with --markdown, read) and print its table."""
+    parser, args = parse_bench_arguments(argv, description, start=start, sim_time=sim_time,
+                                         workdir=workdir, output=output)
     if args.markdown:
-        print(markdown(read_table_option(parser, args.output)))
+        print(table(read_table_option(parser, args.output)))
         return 0
-    rows = bench(args.cells, args.start, args.sim_time, args.repeats, args.workdir)
+    rows = run(args.cells, args.start, args.sim_time, args.repeats, args.workdir)
     write_table(args.output, rows)
     print()
-    print(markdown(rows))
-    print(f"\n(the study's tolerance, on window means: Lacey {LACEY_TOL}, maps {MAP_TOL})")
+    print(table(rows))
+    if footer:
+        print(footer)
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return bench_main(argv, __doc__.splitlines()[0], start=5.0, sim_time=1.0, workdir=WORKDIR,
+                      output=OUTPUT, run=bench, table=markdown,
+                      footer=f"\n(the study's tolerance, on window means: Lacey {LACEY_TOL},"
+                             f" maps {MAP_TOL})")
 
 
 if __name__ == "__main__":
