@@ -36,7 +36,8 @@ from pathlib import Path
 
 import numpy as np
 
-from bench_isothermal import bench_main, library_build, run_variant, start_case, step_costs
+from bench_isothermal import (bench_main, by_setting, library_build, mean_by_setting, run_variant,
+                              start_case, step_costs)
 from cases.run import reached_end
 from postprocess.io import DrumCase, run_status
 from postprocess.tables import markdown_table
@@ -73,7 +74,7 @@ def bench(cells: int, start: float, sim_time: float, repeats: int, workdir: Path
             rows.append(row)
             print(f"{name} #{repeat}: {row['steps']} steps, {row['ms_per_step']:.0f} CPU ms a"
                   f" step, {row['cpu_s_per_rev']:.0f} CPU s a revolution", file=out, flush=True)
-    mean = {n: np.mean([r["cpu_s_per_rev"] for r in rows if r["variant"] == n]) for n in VARIANTS}
+    mean = mean_by_setting(rows, VARIANTS, "cpu_s_per_rev")
     reference = next(iter(VARIANTS))
     for r in rows:
         r["cost_ratio"] = mean[r["variant"]] / mean[reference]
@@ -83,11 +84,7 @@ def bench(cells: int, start: float, sim_time: float, repeats: int, workdir: Path
 def markdown(rows: list[dict]) -> str:
     """The docs' table: each setting's runs, steps, CPU costs and ratio to the first."""
     lines = []
-    for name in VARIANTS:
-        mine = [r for r in rows if r["variant"] == name]
-        if not mine:
-            continue
-        f = lambda k: [float(r[k]) for r in mine]        # noqa: E731
+    for name, mine, f in by_setting(rows, VARIANTS):
         lines.append([name, str(len(mine)), " / ".join(f"{int(s)}" for s in f("steps")),
                       f"{np.mean(f('ms_per_step')):.0f}",
                       " / ".join(f"{v:.0f}" for v in f("cpu_s_per_rev")),

@@ -51,7 +51,7 @@ import re
 import shutil
 import sys
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterable, Iterator
 
 import numpy as np
 
@@ -199,21 +199,31 @@ def bench(cells: int, start: float, sim_time: float, repeats: int, workdir: Path
               f" ({', '.join(sorted(builds))}): src/ was rebuilt during the benchmark",
               file=out, flush=True)
     for key, column in (("wall_s", "speed_up"), ("cpu_s", "speed_up_cpu")):
-        mean = {n: np.mean([r[key] for r in rows if r["variant"] == n]) for n in VARIANTS}
+        mean = mean_by_setting(rows, VARIANTS, key)
         for r in rows:
             r[column] = mean[REFERENCE] / mean[r["variant"]]
     return rows
+
+
+def by_setting(rows: list[dict], names: Iterable[str]
+               ) -> Iterator[tuple[str, list[dict], Callable[[str], list[float]]]]:
+    """Each setting of ``names`` that has rows: its name, its rows, and a column reader."""
+    for name in names:
+        mine = [r for r in rows if r["variant"] == name]
+        if mine:
+            yield name, mine, lambda key, mine=mine: [float(r[key]) for r in mine]
+
+
+def mean_by_setting(rows: list[dict], names: Iterable[str], key: str) -> dict[str, float]:
+    """The mean of column ``key`` over each setting's rows."""
+    return {name: float(np.mean(f(key))) for name, _, f in by_setting(rows, names)}
 
 
 def markdown(rows: list[dict]) -> str:
     """The docs' table: each setting's mean costs and its largest differences."""
     phases = sorted({k[len("l1_rel_"):] for r in rows for k in r if k.startswith("l1_rel_")})
     lines = []
-    for name in VARIANTS:
-        mine = [r for r in rows if r["variant"] == name]
-        if not mine:
-            continue
-        f = lambda k: [float(r[k]) for r in mine]        # noqa: E731
+    for name, mine, f in by_setting(rows, VARIANTS):
         lines.append([
             name, str(len(mine)), f"{int(float(mine[0]['steps']))}",
             " / ".join(f"{w:.1f}" for w in f("wall_s")),

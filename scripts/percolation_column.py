@@ -42,6 +42,7 @@ from foamlib import FoamFieldFile, FoamFile
 
 from cases.generate import generate
 from cases.scene import load_scene
+from postprocess.io import time_folders
 from postprocess.tables import require_positive, write_table
 
 SOLVER = "reactingMultiphaseEulerFoam"
@@ -94,13 +95,6 @@ def run_solver(case: Path) -> None:
         raise SystemExit(f"percolation_column: {SOLVER} failed in {case} (log.{SOLVER})")
 
 
-def times(case: Path) -> list[Path]:
-    """The written time folders, in order."""
-    out = [d for d in case.iterdir() if d.is_dir() and d.name[0].isdigit()
-           and d.name not in ("0", "0.orig")]
-    return sorted(out, key=lambda d: float(d.name))
-
-
 def field(time: Path, name: str, component: int | None = None) -> np.ndarray:
     """A written cell field (a vector field's ``component``)."""
     v = np.asarray(FoamFieldFile(time / name).internal_field, dtype=float)
@@ -140,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
             f.internal_field = value
     set_boundaries(settle / "0")
     run_solver(settle)
-    settled = times(settle)[-1]
+    settled = time_folders(settle)[-1][1]
     scene = load_scene("size")
     rho = scene.phases[0].density
     dy = args.height / args.cells
@@ -159,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
         cd["startFrom"] = "latestTime"
     run_solver(perc)
     rows, previous = [], None
-    for t in times(perc):
+    for _, t in time_folders(perc):
         a_s, a_l = field(t, "alpha.small"), field(t, "alpha.large")
         a = a_s + a_l
         gap = float((a_s * y).sum() / a_s.sum() - (a_l * y).sum() / a_l.sum())

@@ -136,11 +136,9 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "scaled drum, default closures, kappa 0.5": ({"segregation_kappa": 0.5}, 2000),
     "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
     # the density scenes (one size: no size-segregation force) under the
-    # former closures (the hindrance lock) and under the dense-regime drag
+    # former closures (the hindrance lock), the dense-regime drag (below) and
+    # mixture theory
     "scaled density, former closures": (FORMER, 2000),
-    "scaled density, dense drag": (DENSE_DRAG | {"solid_drag_cd": 0.2}, 2000),
-    "scaled density, dense drag, mixture collisional pressure": (
-        DENSE_DRAG | {"solid_drag_cd": 0.2, "collisional_pressure": "mixture"}, 2000),
     # the fill scenes (175 um CaCO3 and 1000 um Al2O3) under the default
     "fill 10 %, default closures": ({}, None),
     "fill 15 %, default closures": ({}, None),
@@ -159,11 +157,13 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "density scene, dense drag, mixture collisional pressure": (
         DENSE_DRAG | {"collisional_pressure": "mixture"}, None),
 }
+#: a variant's name prefix -> its scene (every other variant runs the size scene)
+SCENE_PREFIXES = {"scaled drum": "scaled_size", "scaled density": "scaled_density",
+                  "density scene": "density", "fill 10 %": "fill10", "fill 15 %": "fill15",
+                  "fill 20 %": "fill20"}
 #: the scene of the variants that do not run the size scene
-SCENE_OF = {name: scene for name in VARIANTS
-            for prefix, scene in (("scaled drum", "scaled_size"), ("scaled density", "scaled_density"),
-                                  ("density scene", "density"), ("fill 10 %", "fill10"),
-                                  ("fill 15 %", "fill15"), ("fill 20 %", "fill20")) if name.startswith(prefix)}
+SCENE_OF = {name: scene for name in VARIANTS for prefix, scene in SCENE_PREFIXES.items()
+            if name.startswith(prefix)}
 
 
 STUDY = Study({name: overrides for name, (overrides, _) in VARIANTS.items()})

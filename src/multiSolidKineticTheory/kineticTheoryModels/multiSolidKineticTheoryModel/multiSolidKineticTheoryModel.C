@@ -441,7 +441,8 @@ void Foam::RASModels::multiSolidKineticTheoryModel::readChoices
 {
     totalFrictionPressure_ =
         readChoice(dict, "frictionPressure", "frictional", "total");
-    mixtureFrictionStress_ = readChoice(dict, "frictionStress", "phase", "mixture");
+    mixtureFrictionStress_ =
+        readChoice(dict, "frictionStress", "phase", "mixture");
     mixtureCollisionalPressure_ =
         readChoice(dict, "collisionalPressure", "phase", "mixture");
 }
@@ -668,25 +669,23 @@ Foam::RASModels::multiSolidKineticTheoryModel::fieldStamp() const
 }
 
 
-template<class Compute>
 Foam::tmp<Foam::volScalarField>
 Foam::RASModels::multiSolidKineticTheoryModel::cached
 (
-    autoPtr<volScalarField>& cache,
-    labelList& stamp,
+    pressureCache& cache,
     const word& name,
-    const Compute& compute
+    tmp<volScalarField> (multiSolidKineticTheoryModel::*compute)() const
 ) const
 {
     if (!cachePressurePrime_)
     {
-        return compute();
+        return (this->*compute)();
     }
 
     labelList now(fieldStamp());
-    if (!cache.valid() || stamp != now)
+    if (!cache.field.valid() || cache.stamp != now)
     {
-        cache.reset
+        cache.field.reset
         (
             new volScalarField
             (
@@ -699,10 +698,10 @@ Foam::RASModels::multiSolidKineticTheoryModel::cached
                     IOobject::NO_WRITE,
                     false
                 ),
-                compute()
+                (this->*compute)()
             )
         );
-        stamp.transfer(now);
+        cache.stamp.transfer(now);
     }
 
     return tmp<volScalarField>
@@ -718,7 +717,7 @@ Foam::RASModels::multiSolidKineticTheoryModel::cached
                 IOobject::NO_WRITE,
                 false
             ),
-            cache()
+            cache.field()
         )
     );
 }
@@ -730,9 +729,8 @@ Foam::RASModels::multiSolidKineticTheoryModel::contactPressure() const
     return cached
     (
         contactPressure_,
-        contactPressureStamp_,
         "pContact",
-        [this]() { return calcContactPressure(); }
+        &multiSolidKineticTheoryModel::calcContactPressure
     );
 }
 
@@ -743,9 +741,8 @@ Foam::RASModels::multiSolidKineticTheoryModel::collisionalPressurePrime() const
     return cached
     (
         collisionalPPrime_,
-        collisionalPPrimeStamp_,
         "collisionalPPrime",
-        [this]() { return calcCollisionalPressurePrime(); }
+        &multiSolidKineticTheoryModel::calcCollisionalPressurePrime
     );
 }
 
@@ -756,9 +753,8 @@ Foam::RASModels::multiSolidKineticTheoryModel::mixturePressurePrime() const
     return cached
     (
         mixturePPrime_,
-        mixturePPrimeStamp_,
         "mixturePPrime",
-        [this]() { return calcMixturePressurePrime(); }
+        &multiSolidKineticTheoryModel::calcMixturePressurePrime
     );
 }
 

@@ -215,17 +215,14 @@ class multiSolidKineticTheoryModel
             //- The frictional viscosity acts on pf + P_s instead of pf
             bool totalFrictionPressure_;
 
-
             //- The frictional viscosity from the mixture's pressure and
             //  mean diameter (frictionStress mixture) instead of the
             //  phase's pressure share and own diameter (phase)
             bool mixtureFrictionStress_;
 
-
             //- pPrime's collisional part is the mixture's (collisionalPressure
             //  mixture) instead of the phase's own (phase)
             bool mixtureCollisionalPressure_;
-
 
             //- Read the two-word choice keyword (default off): whether it
             //  is on; a fatal error naming it for any other word
@@ -249,26 +246,27 @@ class multiSolidKineticTheoryModel
             //- Keep them between calls (cachePressurePrime, default on)
             Switch cachePressurePrime_;
 
-            //- The fields' stamps when each cache was filled
-            mutable labelList collisionalPPrimeStamp_;
-            mutable labelList mixturePPrimeStamp_;
-            mutable labelList contactPressureStamp_;
+            //- A cached field and the fields' stamp when it was filled
+            struct pressureCache
+            {
+                autoPtr<volScalarField> field;
+                labelList stamp;
+            };
 
-            mutable autoPtr<volScalarField> collisionalPPrime_;
-            mutable autoPtr<volScalarField> mixturePPrime_;
-            mutable autoPtr<volScalarField> contactPressure_;
+            mutable pressureCache collisionalPPrime_;
+            mutable pressureCache mixturePPrime_;
+            mutable pressureCache contactPressure_;
 
             //- The eventNo of every solid's alpha, Theta and P_s
             labelList fieldStamp() const;
 
             //- A copy of the cache, refilled by compute when its stamp is old
-            template<class Compute>
             tmp<volScalarField> cached
             (
-                autoPtr<volScalarField>& cache,
-                labelList& stamp,
+                pressureCache& cache,
                 const word& name,
-                const Compute& compute
+                tmp<volScalarField>
+                    (multiSolidKineticTheoryModel::*compute)() const
             ) const;
 
             //- The uncached forms
