@@ -120,6 +120,16 @@ def _wait_stepping(proc: subprocess.Popen, log: Path, timeout: float = 600) -> N
         time.sleep(0.2)
 
 
+def _wait_attached(sampler: subprocess.Popen, data: Path, timeout: float = 60) -> None:
+    """Wait until ``perf record`` has written its file's header (its events are open)."""
+    deadline = time.monotonic() + timeout
+    while not (data.exists() and data.stat().st_size > 0):
+        if sampler.poll() is not None or time.monotonic() > deadline:
+            break              # perf's own error is reported after the run
+        time.sleep(0.05)
+    time.sleep(0.5)            # perf enables its events after writing the header
+
+
 def record(perf: str, case: Path, solver: str, frequency: int, call_graph: bool) -> dict:
     """Run the solver in ``case`` under ``perf record`` (attached after start-up); its timings."""
     log = case / f"log.{solver}"
@@ -128,15 +138,19 @@ def record(perf: str, case: Path, solver: str, frequency: int, call_graph: bool)
         proc = subprocess.Popen([solver], cwd=case, stdout=out, stderr=subprocess.STDOUT)
         try:
             _wait_stepping(proc, log)
+            # the solver waits while perf attaches, so that a short run is sampled whole
+            os.kill(proc.pid, signal.SIGSTOP)
             command = [perf, "record", "-q", "-e", "cpu-clock", "-F", str(frequency),
                        "-p", str(proc.pid), "-o", str(data)]
             if call_graph:
                 command += ["--call-graph", "dwarf,32768"]
-            t0 = time.monotonic()
             sampler = subprocess.Popen(command, stdout=subprocess.DEVNULL,
                                        stderr=subprocess.PIPE, text=True)
+            _wait_attached(sampler, data)
             # the step running when perf attaches is sampled in part: counted from the next
             steps_before = log.read_text().count("\nTime = ")
+            t0 = time.monotonic()
+            os.kill(proc.pid, signal.SIGCONT)
             rc = proc.wait()
             wall = time.monotonic() - t0
             try:
