@@ -13,6 +13,11 @@ Segregation time-scale (seed 004)
     ``y0``, ``y_inf`` and ``R^2``. It declines (``fitted = False``, with the
     reason) when the best ``tau`` sits at the edge of the searched range, when
     ``R^2`` is below ``min_r2``, or when the series does not change.
+
+    Seed 004 fits the centre of mass of thousands of grains, a smooth series.
+    A drum's written index also carries the flowing layer's write-to-write
+    scatter; with ``smooth_over`` the fit is to the centred mean of the series
+    over that span (:func:`centred_mean`), and ``R^2`` is that of the mean.
 """
 
 from __future__ import annotations
@@ -36,6 +41,24 @@ def running_mean(t: np.ndarray, value: np.ndarray, span: float) -> np.ndarray:
         if t[k] < t[0] + span - eps:
             continue
         out[k] = np.mean(value[(t > t[k] - span + eps) & (t <= t[k] + eps)])
+    return out
+
+
+def centred_mean(t: np.ndarray, value: np.ndarray, span: float) -> np.ndarray:
+    """Centred mean of ``value`` over ``span``: at t_k, the mean over [t_k - span/2, t_k + span/2].
+
+    NaN where the window reaches past either end of the series, and where it
+    holds a NaN.
+    """
+    t, value = np.asarray(t, dtype=float), np.asarray(value, dtype=float)
+    if span <= 0:
+        raise ValueError(f"parameter 'span' must be positive, got {span}")
+    out = np.full(t.shape, np.nan)
+    eps = 1e-9 * span
+    for k in range(len(t)):
+        if t[k] - span / 2 < t[0] - eps or t[k] + span / 2 > t[-1] + eps:
+            continue
+        out[k] = np.mean(value[(t >= t[k] - span / 2 - eps) & (t <= t[k] + span / 2 + eps)])
     return out
 
 
@@ -107,9 +130,15 @@ def _linear_fit(t: np.ndarray, y: np.ndarray, tau: float) -> tuple[float, float,
 
 
 def fit_relaxation(t: np.ndarray, y: np.ndarray, min_r2: float = 0.9,
-                   n_grid: int = 200) -> ExponentialFit:
-    """Fit ``y0 + (y_inf - y0)(1 - exp(-t/tau))`` to a series (t from 0)."""
+                   n_grid: int = 200, smooth_over: float | None = None) -> ExponentialFit:
+    """Fit ``y0 + (y_inf - y0)(1 - exp(-t/tau))`` to a series (t from its first point).
+
+    With ``smooth_over`` (in the units of ``t``) the fit is to the series'
+    :func:`centred_mean` over that span, from the first complete window.
+    """
     t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    if smooth_over is not None:
+        y = centred_mean(t, y, smooth_over)
     ok = np.isfinite(t) & np.isfinite(y)
     t, y = t[ok] - t[ok][0], y[ok]
     nan = math.nan

@@ -9,7 +9,8 @@ it then measures, from the written times:
   positive when the fines sit nearer the centre than the large grains), its
   value at the first written time after one avalanche (``--early`` s), its
   last-revolution mean, and its exponential fit (seed 004's form, tau in
-  revolutions, R^2);
+  revolutions, R^2), on the written series and on its centred mean over
+  0.1 revolution (``SMOOTH_REV``);
 - the Lacey index over the last revolution (``postprocess.mixing``);
 - the passive bed's flux balance and its rotation next to the wall
   (``postprocess.flux``);
@@ -52,6 +53,9 @@ from postprocess.io import DrumCase, run_status
 from postprocess.tables import markdown_table, read_table
 
 SCENE = "size"
+#: the span of the centred mean that the second tau fit smooths the index over
+#: [revolutions]: the flowing layer's write-to-write scatter, not the relaxation
+SMOOTH_REV = 0.1
 #: each variant's last c-map (postprocess.core.core_map)
 FIGURES = Path("docs/results/segregation")
 #: the size scene's solid-solid closures before the dense-regime ones
@@ -139,10 +143,11 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     # former closures (the hindrance lock), the dense-regime drag (below) and
     # mixture theory
     "scaled density, former closures": (FORMER, 2000),
-    # the fill scenes (175 um CaCO3 and 1000 um Al2O3) under the default
-    "fill 10 %, default closures": ({}, None),
-    "fill 15 %, default closures": ({}, None),
-    "fill 20 %, default closures": ({}, None),
+    # the fill scenes (175 um CaCO3 and 1000 um Al2O3) under the default, on
+    # the default mesh (on 1364 cells the size scene stays mixed)
+    "fill 10 %, default closures": ({}, 5500),
+    "fill 15 %, default closures": ({}, 5500),
+    "fill 20 %, default closures": ({}, 5500),
     # the mixture theory of Tripathi and Khakhar (2013): each solid takes its
     # volume share of the contact pressure's gradient (volumeFraction: no
     # partition force; the solver's composition part of p' grad(alpha_k)
@@ -195,6 +200,7 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
     t = np.array([float(r["time"]) for r in rows])
     ri = np.array([float(r["radial_index_centroid"]) for r in rows])
     fit = fit_relaxation(t / period, ri)
+    smooth = fit_relaxation(t / period, ri, smooth_over=SMOOTH_REV)
     last = t >= t[-1] - period + 1e-9
     first = int(np.argmax(t >= early - 1e-9)) if np.any(t >= early - 1e-9) else -1
     mixing_report(c)
@@ -213,6 +219,8 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
            "c_outer_last_rev": float(np.mean([float(r["c_outer_centroid"]) for r, k in zip(rows, last)
                                              if k])),
            "tau_rev": fit.tau if fit.fitted else math.nan, "tau_r2": fit.r2,
+           "tau_smoothed_rev": smooth.tau if smooth.fitted else math.nan,
+           "tau_smoothed_r2": smooth.r2,
            "lacey_last_rev": lacey,
            "flux_up_ratio": flux.get("up_ratio", math.nan),
            "flux_down_over_up": flux.get("down_ratio", math.nan),
@@ -237,7 +245,8 @@ COLUMNS = {"variant": ("variant", "s"), "cells": ("cells", "d"),
            "revolutions": ("revolutions", ".2f"), "ri_at_4s": ("RI at 4 s", "+.3f"),
            "ri_first_rev": ("RI rev 1", "+.3f"), "ri_last_rev": ("RI last rev", "+.3f"), "c_inner_last_rev": ("c inner", ".3f"),
            "c_outer_last_rev": ("c outer", ".3f"), "tau_rev": ("tau [rev]", ".2f"),
-           "tau_r2": ("R^2", ".2f"), "lacey_last_rev": ("Lacey last rev", ".3f"),
+           "tau_r2": ("R^2", ".2f"), "tau_smoothed_rev": ("tau, 0.1-rev mean [rev]", ".2f"),
+           "tau_smoothed_r2": ("its R^2", ".2f"), "lacey_last_rev": ("Lacey last rev", ".3f"),
            "wall_rotation": ("wall rotation", ".3f"), "flux_up_ratio": ("flux up / ideal", ".3f"),
            "flux_down_over_up": ("flux down / up", ".3f"), "max_solids": ("max solids", ".3f"),
            "slip_layer_normal_mm_s": ("slip into bed, layer [mm/s]", "+.2f"),

@@ -9,7 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from postprocess.timeseries import fit_relaxation, running_mean, steady_state_time
+from postprocess.timeseries import (centred_mean, fit_relaxation, running_mean,
+                                   steady_state_time)
 
 
 def test_fit_recovers_tau_from_a_noisy_exponential():
@@ -104,3 +105,25 @@ def test_window_means_leave_out_the_time_a_stopped_run_wrote_off_its_write_grid(
     (case / "scene.json").write_text(json.dumps({"write_interval": 0.25}))
     assert window_means(case, 7.0)["lacey"] == 1.0
     assert window_means(case, 7.0, 0)["lacey"] == pytest.approx(4 / 5)
+
+
+def test_centred_mean_is_the_window_about_each_time_and_nan_near_the_ends():
+    t = np.arange(10.0)
+    m = centred_mean(t, t ** 2, 2.0)
+    assert np.all(np.isnan(m[[0, 9]]))
+    assert m[1] == pytest.approx((0 + 1 + 4) / 3) and m[5] == pytest.approx((16 + 25 + 36) / 3)
+    with pytest.raises(ValueError, match="span"):
+        centred_mean(t, t, 0.0)
+
+
+def test_a_relaxation_under_write_to_write_scatter_is_fitted_on_its_centred_mean():
+    # a drum's index: a rise over 0.3 rev, then scatter of an eighth of the rise
+    rng = np.random.default_rng(1)
+    t = np.arange(0, 5, 1 / 30)
+    y = 0.1 * (1 - np.exp(-t / 0.3)) + rng.normal(0, 0.012, t.size)
+    raw = fit_relaxation(t, y)
+    smooth = fit_relaxation(t, y, smooth_over=0.2)
+    assert not raw.fitted and raw.r2 < 0.9
+    assert smooth.fitted and smooth.r2 > raw.r2
+    assert smooth.tau == pytest.approx(0.3, rel=0.1)
+    assert smooth.y_inf == pytest.approx(0.1, abs=0.01)
