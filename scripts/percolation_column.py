@@ -20,6 +20,11 @@ stages of reactingMultiphaseEulerFoam with the scene's closures:
    ``alpha_s alpha_l/alpha (F/K)`` weighted as the gap is, from the written
    force ``F`` and exchange coefficient ``K``.
 
+With ``--angle`` the column is an inclined chute (periodic sides, gravity
+tilted along the floor), the weight that of the bed normal to the floor.
+If the percolation stage fails, the table holds the settled state alone
+and the script exits 1.
+
 ``--max-nut`` caps the solids' viscosity (the scene's 1000 m2/s; the
 frictional viscosity of a bed at rest is far above any small cap).
 
@@ -32,6 +37,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import math
 import shutil
 import subprocess
 import sys
@@ -53,20 +59,33 @@ blocks ( hex (0 1 2 3 4 5 6 7) (1 {n} 1) simpleGrading (1 1 1) );
 boundary
 (
     wall {{ type wall; faces ( (3 7 6 2) (1 5 4 0) ); }}
-    sides {{ type symmetry; faces ( (0 4 7 3) (2 6 5 1) ); }}
+    {sides}
     front {{ type empty; faces ( (4 5 6 7) ); }}
     back {{ type empty; faces ( (0 3 2 1) ); }}
 );
 """
+#: the column's sides: symmetry planes (at rest), or a periodic pair (a chute)
+SIDES = {False: "sides { type symmetry; faces ( (0 4 7 3) (2 6 5 1) ); }",
+         True: "sides { type cyclic; neighbourPatch sidesRight; faces ( (0 4 7 3) ); }\n"
+               "    sidesRight { type cyclic; neighbourPatch sides; faces ( (2 6 5 1) ); }"}
 
 
-def column_case(folder: Path, overrides: dict, cells: int, height: float) -> Path:
-    """The size scene with ``overrides`` on the column's mesh (no fields set yet)."""
+def column_case(folder: Path, overrides: dict, cells: int, height: float,
+                angle: float = 0.0) -> Path:
+    """The size scene with ``overrides`` on the column's mesh (no fields set yet).
+
+    With an ``angle`` [deg] the column is an inclined chute: periodic sides
+    and gravity tilted by ``angle`` along x.
+    """
     shutil.rmtree(folder, ignore_errors=True)
     scene = load_scene("size", write_format="ascii", stop_when_steady=False, **overrides)
     case = generate(scene, folder)
     (case / "system" / "blockMeshDict").write_text(
-        MESH.format(w=height / cells, h=height, n=cells))
+        MESH.format(w=height / cells, h=height, n=cells, sides=SIDES[angle > 0]))
+    g = scene.gravity
+    with FoamFile(case / "constant" / "g") as gravity:
+        gravity["value"] = [g * math.sin(math.radians(angle)),
+                            -g * math.cos(math.radians(angle)), 0.0]
     with open(case / "log.blockMesh", "w") as log:
         subprocess.run(["blockMesh"], cwd=case, stdout=log, stderr=subprocess.STDOUT, check=True)
     with FoamFile(case / "system" / "controlDict") as cd:
@@ -77,12 +96,16 @@ def column_case(folder: Path, overrides: dict, cells: int, height: float) -> Pat
     return case
 
 
-def set_boundaries(time: Path) -> None:
-    """Symmetry on the sides of every field of ``time``; a still floor and lid for U."""
+def set_boundaries(time: Path, periodic: bool = False) -> None:
+    """The sides of every field of ``time`` (symmetry, or cyclic); a still floor and lid for U."""
     for f in time.iterdir():
         if f.is_file():
             with FoamFieldFile(f) as field:
-                field.boundary_field["sides"] = {"type": "symmetry"}
+                if periodic:
+                    field.boundary_field["sides"] = {"type": "cyclic"}
+                    field.boundary_field["sidesRight"] = {"type": "cyclic"}
+                else:
+                    field.boundary_field["sides"] = {"type": "symmetry"}
                 if f.name.startswith("U."):
                     field.boundary_field["wall"] = {"type": "noSlip"}
 
@@ -112,6 +135,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--cd", type=float, default=0.002)
     parser.add_argument("--shear-rate-floor", type=float, default=10.0)
     parser.add_argument("--max-nut", type=float, default=1000.0)
+    parser.add_argument("--angle", type=float, default=0.0,
+                        help="the chute's inclination [deg] (0: the column at rest)")
     parser.add_argument("--workdir", type=Path, default=Path("run/percolation_column"))
     parser.add_argument("-o", "--output", type=Path, default=Path("docs/results/percolation_column.csv"))
     args = parser.parse_args(argv)
@@ -124,7 +149,7 @@ def main(argv: list[str] | None = None) -> int:
     settle = column_case(args.workdir / "settle", {**closures, "end_time": args.settle,
                                                    "write_interval": args.settle,
                                                    "segregation_stress_fraction": "none"},
-                         args.cells, args.height)
+                         args.cells, args.height, args.angle)
     shutil.copytree(settle / "0.orig", settle / "0")
     y = (np.arange(args.cells) + 0.5) * args.height / args.cells
     alpha = args.alpha * 0.5 * (1 - np.tanh((y - args.bed) / (args.height / args.cells)))
@@ -132,26 +157,39 @@ def main(argv: list[str] | None = None) -> int:
                         ("alpha.air", 1 - alpha)):
         with FoamFieldFile(settle / "0" / name) as f:
             f.internal_field = value
-    set_boundaries(settle / "0")
+    set_boundaries(settle / "0", periodic=args.angle > 0)
     run_solver(settle)
     settled = time_folders(settle)[-1][1]
     scene = load_scene("size")
     rho = scene.phases[0].density
     dy = args.height / args.cells
     solids = field(settled, "alpha.small") + field(settled, "alpha.large")
-    weight = float(np.sum(solids * rho * scene.gravity * dy))
+    # the weight normal to the floor (a chute's is cos(angle) of it)
+    weight = float(np.sum(solids * rho * scene.gravity * dy) * math.cos(math.radians(args.angle)))
     floor = float(field(settled, "pContact.smallAndLarge")[0])
+    speed = float(max(np.max(np.abs(field(settled, f"U.{p}", 0))) for p in ("small", "large")))
     print(f"settled at {settled.name} s: contact pressure at the floor {floor:.1f} Pa,"
-          f" the bed's weight per floor area {weight:.1f} Pa (ratio {floor / weight:.2f})")
+          f" the bed's weight per floor area {weight:.1f} Pa (ratio {floor / weight:.2f});"
+          f" total solids {solids[0]:.3f} at the floor, {solids[-1]:.3f} under the lid;"
+          f" the solids' largest speed along the floor {speed:.2f} m/s")
+    settled_row = {"time_s": float(settled.name), "gap_mm": np.nan, "rate_mm_s": np.nan,
+                   "predicted_mm_s": np.nan, "floor_pressure_pa": floor, "weight_pa": weight,
+                   "max_nut": args.max_nut, "angle_deg": args.angle,
+                   "solids_floor": solids[0], "solids_lid": solids[-1], "max_speed_m_s": speed}
     # 2. percolate from the settled state
     end = args.settle + args.sim_time
     perc = column_case(args.workdir / "percolate", {**closures, "end_time": end,
                                                     "write_interval": args.sim_time / 10},
-                       args.cells, args.height)
+                       args.cells, args.height, args.angle)
     shutil.copytree(settled, perc / settled.name)
     with FoamFile(perc / "system" / "controlDict") as cd:
         cd["startFrom"] = "latestTime"
-    run_solver(perc)
+    try:
+        run_solver(perc)
+    except SystemExit as failed:
+        write_table(args.output, [settled_row])
+        print(failed, file=sys.stderr)
+        return 1
     rows, previous = [], None
     for _, t in time_folders(perc):
         a_s, a_l = field(t, "alpha.small"), field(t, "alpha.large")
@@ -164,9 +202,8 @@ def main(argv: list[str] | None = None) -> int:
             predicted = float((a_s * a_l / np.maximum(a, 1e-12) * w).sum()
                               * (1 / a_s.sum() + 1 / a_l.sum()))
         rate = ((gap - previous[1]) / (float(t.name) - previous[0]) if previous else np.nan)
-        rows.append({"time_s": float(t.name), "gap_mm": 1e3 * gap, "rate_mm_s": 1e3 * rate,
-                     "predicted_mm_s": 1e3 * predicted, "floor_pressure_pa": floor,
-                     "weight_pa": weight, "max_nut": args.max_nut})
+        rows.append({**settled_row, "time_s": float(t.name), "gap_mm": 1e3 * gap,
+                     "rate_mm_s": 1e3 * rate, "predicted_mm_s": 1e3 * predicted})
         previous = (float(t.name), gap)
         print(f"t = {t.name:>6s} s: gap {1e3 * gap:+8.3f} mm, rate {1e3 * rate:+8.3f} mm/s,"
               f" the closures' {1e3 * predicted:+8.3f} mm/s")
