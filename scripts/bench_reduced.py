@@ -86,8 +86,36 @@ def measures(case: DrumCase, time_: float) -> dict[str, float]:
             "radial_segregation": radial_segregation(aa, ab, mesh.centres, mesh.areas, 0.3)}
 
 
-def full_reference(scene: str, workdir: Path) -> tuple[DrumCase | None, dict[str, float], str]:
-    """The full run of a scene: its restored case (or None), its measures, what they are."""
+#: the full runs under the bidisperse default (scripts/segregation_study.py's
+#: cases, packed with ``drum-case pack CASE -o docs/results/segregation/<case>.tar.xz``):
+#: scene -> the archive's name
+DEFAULT_RUNS = {"size": "default_closures__5456_cells", "fill10": "fill_10____default_closures",
+                "fill15": "fill_15____default_closures", "fill20": "fill_20____default_closures"}
+#: the references ``--reference`` chooses from
+REFERENCES = ("default", "study")
+
+
+def default_archive(scene: str) -> Path:
+    """The archive of ``scene``'s full run under the bidisperse default (it may be absent)."""
+    return RESULTS / "segregation" / f"{DEFAULT_RUNS[scene]}.tar.xz"
+
+
+def full_reference(scene: str, workdir: Path, which: str = "study"
+                   ) -> tuple[DrumCase | None, dict[str, float], str]:
+    """The full run of a scene: its restored case (or None), its measures, what they are.
+
+    ``which`` is ``"default"`` (the run under the bidisperse default, where
+    archived; else the study's) or ``"study"`` (the study's run,
+    ``docs/results/<scene>/``, under the closures of its day).
+    """
+    if which == "default" and default_archive(scene).exists():
+        case_dir = workdir / f"default_{scene}"
+        if not (case_dir / "scene.json").exists():
+            restore(default_archive(scene), case_dir)
+        case = DrumCase(case_dir)
+        t = case.times()[-1]
+        return case, measures(case, t), (f"full run under the default"
+                                         f" ({DEFAULT_RUNS[scene]}), snapshot t = {t:g} s")
     folder = RESULTS / scene
     archive = folder / "restart.tar.xz"
     if archive.exists():
@@ -231,11 +259,28 @@ def kinematics_rows(workdir: Path) -> list[dict]:
 
 
 def full_row(scene: str, full: DrumCase | None, ref: dict[str, float], ref_text: str) -> dict:
-    """The full run's own row: its cost from its summary, its measures."""
-    summary = json.loads((RESULTS / scene / "summary.json").read_text())
-    return {"scene": scene, "level": "multifluid", "kinematics": "KTGF",
-            "angle_deg": summary["angle_deg_mean"], "wall_s": summary["wall_seconds"], "revolutions": summary["revolutions"],
-            "stopped_because": summary.get("stopped_because", summary.get("run_status")),
+    """The full run's own row: its cost (its summary, or its run status), its measures.
+
+    A run under the default (restored from :func:`default_archive`) has no
+    study summary: its angle is the mean of ``postProcessing/bed.csv`` over
+    its last revolution, its cost that of its run status.
+    """
+    if full is not None and full.path.name.startswith("default_"):
+        from postprocess.tables import read_table
+
+        status = json.loads((full.path / "postProcessing" / "run_status.json").read_text())
+        bed = read_table(full.path / "postProcessing" / "bed.csv")
+        revs = float(status["revolutions"])
+        angle = float(np.mean([float(r["angle_deg"]) for r in bed
+                               if float(r["revolutions"]) >= revs - 1 - 1e-9]))
+        cost = {"angle_deg": angle, "wall_s": status["wall_seconds_total"],
+                "revolutions": revs, "stopped_because": status["status"]}
+    else:
+        summary = json.loads((RESULTS / scene / "summary.json").read_text())
+        cost = {"angle_deg": summary["angle_deg_mean"], "wall_s": summary["wall_seconds"],
+                "revolutions": summary["revolutions"],
+                "stopped_because": summary.get("stopped_because", summary.get("run_status"))}
+    return {"scene": scene, "level": "multifluid", "kinematics": "KTGF", **cost,
             "reference": ref_text, "l1_c": 0.0 if full is not None else math.nan,
             **{k: ref[k] for k in ("radial_index", "lacey", "radial_segregation")}}
 
@@ -321,7 +366,10 @@ def maps(workdir: Path, path: Path, scene: str = "fill15") -> Path:
     """The full run's snapshot and the two reduced cases of a scene, in the study's layout."""
     from postprocess.core import study_montage
 
-    cases = [DrumCase(workdir / f"full_{scene}"), DrumCase(workdir / f"{scene}_analytic"),
+    # the run under the default where it was the reference, else the study's
+    full = next(f for f in (workdir / f"default_{scene}", workdir / f"full_{scene}")
+                if (f / "scene.json").exists() or f.name.startswith("full_"))
+    cases = [DrumCase(full), DrumCase(workdir / f"{scene}_analytic"),
              DrumCase(workdir / f"{scene}_from_run")]
     return study_montage(cases, path, labels=[f"{scene}: multi-fluid (KTGF), its last time",
                                               f"{scene}: reduced, analytic kinematics",
@@ -375,6 +423,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--maps-only", action="store_true",
                         help="only draw the fill15 maps and the plot, from the cases in"
                              " --workdir and the table")
+    parser.add_argument("--reference", choices=REFERENCES, default="default",
+                        help="the full runs the reduced level is measured against: those under"
+                             " the bidisperse default where archived (docs/results/segregation/"
+                             "*.tar.xz), else the study's (default: %(default)s); study: the"
+                             " study's runs (docs/results/<scene>/), under the closures of"
+                             " their day")
     parser.add_argument("-o", "--output", type=Path, default=RESULTS / "reduced_bench.csv")
     args = parser.parse_args(argv)
     args.workdir.mkdir(parents=True, exist_ok=True)
@@ -387,7 +441,7 @@ def main(argv: list[str] | None = None) -> int:
     log = open(args.workdir / "log.bench", "w")
     if args.kinematics:
         for scene in SCENES:
-            full_reference(scene, args.workdir)     # restores the archived runs
+            full_reference(scene, args.workdir)     # restores the study's archived runs
         rows = kinematics_rows(args.workdir)
         out = args.output.with_name("reduced_kinematics.csv")
         write_table(out, rows)
@@ -408,7 +462,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     print(f"load average at the start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     for scene in SCENES:
-        full, ref, ref_text = full_reference(scene, args.workdir)
+        full, ref, ref_text = full_reference(scene, args.workdir, args.reference)
         rows.append(full_row(scene, full, ref, ref_text))
         rows.append(run_one(f"{scene}_analytic", scene, {}, args.workdir, full, ref, ref_text, log))
         if full is not None:
