@@ -139,6 +139,8 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "default closures, 21824 cells": ({}, 22000),
     "scaled drum, default closures, kappa 0.5": ({"segregation_kappa": 0.5}, 2000),
     "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
+    # the scaled drum with the mu(I) of its DEM grains (scripts/dem_rheology.py)
+    "calibrated drum, default closures": ({}, 2000),
     # the density scenes (one size: no size-segregation force) under the
     # former closures (the hindrance lock), the dense-regime drag (below) and
     # mixture theory
@@ -163,7 +165,8 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
         DENSE_DRAG | {"collisional_pressure": "mixture"}, None),
 }
 #: a variant's name prefix -> its scene (every other variant runs the size scene)
-SCENE_PREFIXES = {"scaled drum": "scaled_size", "scaled density": "scaled_density",
+SCENE_PREFIXES = {"scaled drum": "scaled_size", "calibrated drum": "scaled_size_calibrated",
+                  "scaled density": "scaled_density",
                   "density scene": "density", "fill 10 %": "fill10", "fill 15 %": "fill15",
                   "fill 20 %": "fill20"}
 #: the scene of the variants that do not run the size scene

@@ -1,0 +1,111 @@
+"""scripts/dem_rheology.py: mu(I) of a scene's grains from DEM flows down a rough plane."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import shutil
+
+import numpy as np
+import pytest
+
+from cases.scene import load_scene
+from postprocess.coarse_grain import Grains
+
+requires_lammps = pytest.mark.skipif(shutil.which("lmp") is None,
+                                     reason="LAMMPS (lmp) missing: run scripts/setup")
+
+
+def test_the_fit_recovers_a_mu_i_law_and_declines_with_too_few_steady_flows():
+    from dem_rheology import fit_mu_i, mu_of_i
+
+    inertial = np.array([0.02, 0.05, 0.1, 0.2, 0.4])
+    mu = mu_of_i(inertial, 0.38, 0.64, 0.28)
+    rows = [{"I": i, "mu": m, "state": "steady"} for i, m in zip(inertial, mu)]
+    rows.append({"I": 1.0, "mu": 5.0, "state": "accelerating"})      # left out
+    fit = fit_mu_i(rows)
+    assert fit["fitted"] and fit["points"] == 5
+    assert fit["mu_s"] == pytest.approx(0.38, abs=1e-6)
+    assert fit["mu_2"] == pytest.approx(0.64, abs=1e-6)
+    assert fit["I0"] == pytest.approx(0.28, rel=1e-5)
+    assert fit["friction_angle"] == pytest.approx(math.degrees(math.asin(0.38)), abs=1e-4)
+    assert fit["sd_mu_s"] < 1e-6
+    three = fit_mu_i(rows[:3])
+    assert three["fitted"] and three["sd_I0"] is None     # as many points as coefficients
+    few = fit_mu_i(rows[:2] + [{"I": 0.1, "mu": 0.5, "state": "stopped"}])
+    assert not few["fitted"] and "2 steady flows" in few["reason"]
+
+
+def test_profiles_of_a_sheared_lattice_give_its_packing_shear_rate_weight_and_I():
+    """A simple cubic lattice of 3 mm grains, 10 layers a quarter diameter
+    below the slices' centres, u = G y: the slices of one mean diameter hold
+    one layer each; phi = pi/6, gammaDot = G, p the weight of the layers
+    above a slice's centre times cos(theta), I from both."""
+    from dem_rheology import Chute, profiles
+
+    scene = load_scene("scaled_size_dem")
+    d, nx, ny, nz, shear, angle = 3e-3, 6, 10, 4, 20.0, 25.0
+    chute = Chute(scene, nx * d, nz * d, 10 * d)
+    assert chute.d_mean == pytest.approx(d)
+    i, j, k = np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij")
+    pos = np.column_stack([(i.ravel() + 0.5) * d, (j.ravel() + 0.25) * d, (k.ravel() + 0.5) * d])
+    rho = 2500.0
+    n = len(pos)
+    vel = np.zeros((n, 3))
+    vel[:, 0] = shear * pos[:, 1]
+    grains = Grains(step=0, types=np.ones(n, int), radii=np.full(n, d / 2),
+                    masses=np.full(n, rho * math.pi * d**3 / 6), positions=pos, velocities=vel)
+    prof = profiles(chute, angle, [grains, grains])
+    layers = slice(0, ny)
+    assert prof["phi"][layers] == pytest.approx(np.full(ny, math.pi / 6))
+    assert prof["u"][layers] == pytest.approx(shear * (np.arange(ny) + 0.25) * d)
+    assert prof["gamma_dot"][1:ny - 1] == pytest.approx(np.full(ny - 2, shear))
+    weight = rho * math.pi / 6 * d * 9.81 * math.cos(math.radians(angle))   # one layer's, per area
+    p = weight * (ny - 1 - np.arange(ny))
+    assert prof["p"][layers] == pytest.approx(p)
+    assert prof["I"][1:ny - 1] == pytest.approx(shear * d / np.sqrt(p[1:ny - 1] / rho))
+
+
+def test_bad_input_names_the_parameter(capsys):
+    from dem_rheology import main
+
+    with pytest.raises(SystemExit):
+        main(["--angles", "75"])
+    assert "angles" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["--time", "1", "--window", "2"])
+    assert "window" in capsys.readouterr().err
+
+
+def test_the_calibrated_scene_holds_the_written_fit():
+    """scaled_size_calibrated's mu(I) is docs/results/dem_rheology.json's fit, rounded."""
+    from pathlib import Path
+
+    fit = json.loads((Path(__file__).resolve().parent.parent / "docs" / "results"
+                      / "dem_rheology.json").read_text())
+    scene = load_scene("scaled_size_calibrated")
+    assert fit["fitted"] and fit["scene"] == "scaled_size_dem"
+    assert scene.friction_angle == pytest.approx(fit["friction_angle"], abs=0.01)
+    assert scene.friction_angle_fast == pytest.approx(fit["friction_angle_fast"], abs=0.01)
+    assert scene.friction_i0 == pytest.approx(fit["I0"], abs=0.01)
+
+
+@requires_lammps
+@pytest.mark.lammps
+@pytest.mark.slow
+def test_a_short_flow_down_the_plane_runs_and_is_measured(tmp_path):
+    from dem_rheology import main
+
+    out = tmp_path / "rheology.csv"
+    assert main(["--angles", "28", "--time", "0.3", "--window", "0.1", "--length", "6",
+                 "--width", "2", "--depth", "6", "--workdir", str(tmp_path), "-o", str(out)]) == 0
+    (row,) = list(csv.DictReader(open(out)))
+    assert row["state"] in ("steady", "accelerating", "stopped")
+    assert float(row["I"]) > 0 and float(row["mu"]) == pytest.approx(math.tan(math.radians(28)))
+    # the grains moved down the slope and the layer is dense
+    assert float(row["mean_speed_second_half"]) > 0.01
+    assert 0.4 < float(row["phi_bulk"]) < 0.7
+    facts = json.loads((tmp_path / "angle_28" / "chute.json").read_text())
+    assert facts["dt"] < 0.1 * facts["contact_time"]
+    assert not json.loads(out.with_suffix(".json").read_text())["fitted"]
