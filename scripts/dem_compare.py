@@ -120,6 +120,9 @@ MULTIFLUID = [
      "run/segregation_study/scaled_drum__dense_closures__mixture_collisional_pressure",
      "scaled_size"),
     ("multi-fluid, former closures (hindrance lock)", "run/scaled_size", "scaled_size"),
+    # the default with the grains' own mu(I) (scene scaled_size_calibrated)
+    ("multi-fluid, default closures, the grains' mu(I)",
+     "run/segregation_study/calibrated_drum__default_closures", "scaled_size"),
     # the density scenes' default: the size scenes' closures, which at one
     # diameter are the mixture-theory variant
     ("multi-fluid, default closures",

@@ -201,7 +201,8 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
     summary = core_report(c)
     rows = read_core(case)
     t = np.array([float(r["time"]) for r in rows])
-    ri = np.array([float(r["radial_index_centroid"]) for r in rows])
+    # a time without a bed (its row names the error) has no index: NaN
+    ri = np.array([float(r.get("radial_index_centroid", math.nan)) for r in rows])
     fit = fit_relaxation(t / period, ri)
     smooth = fit_relaxation(t / period, ri, smooth_over=SMOOTH_REV)
     last = t >= t[-1] - period + 1e-9
@@ -215,12 +216,12 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
            "cells": c.mesh.n_cells, "status": status["status"],
            "sim_time_s": status["sim_time"], "revolutions": t[-1] / period,
            f"ri_at_{early:g}s": ri[first] if first >= 0 else math.nan,
-           "ri_first_rev": float(np.mean(ri[(t > 0) & (t <= period + 1e-9)])),
-           "ri_last_rev": float(np.mean(ri[last])),
-           "c_inner_last_rev": float(np.mean([float(r["c_inner_centroid"]) for r, k in zip(rows, last)
-                                             if k])),
-           "c_outer_last_rev": float(np.mean([float(r["c_outer_centroid"]) for r, k in zip(rows, last)
-                                             if k])),
+           "ri_first_rev": float(np.nanmean(ri[(t > 0) & (t <= period + 1e-9)])),
+           "ri_last_rev": float(np.nanmean(ri[last])),
+           "c_inner_last_rev": float(np.nanmean([float(r.get("c_inner_centroid", math.nan))
+                                                 for r, k in zip(rows, last) if k])),
+           "c_outer_last_rev": float(np.nanmean([float(r.get("c_outer_centroid", math.nan))
+                                                 for r, k in zip(rows, last) if k])),
            "tau_rev": fit.tau if fit.fitted else math.nan, "tau_r2": fit.r2,
            "tau_smoothed_rev": smooth.tau if smooth.fitted else math.nan,
            "tau_smoothed_r2": smooth.r2,
