@@ -67,6 +67,14 @@ FORMER = {"solid_drag_model": "solidSolidSyamlal", "solid_hindrance_coefficient"
 NEW = {"solid_drag_model": "solidSolidEffectiveViscosity", "solid_hindrance_coefficient": 0.0,
        "solid_drag_cd": 0.02, "segregation_stress_fraction": "sizeRatioPower", **PINNED}
 
+#: the mu(I) of the scaled drum's DEM grains: scripts/dem_rheology.py's fit
+#: (docs/results/dem_rheology.json), in the scenes' convention
+_FIT = json.loads((Path(__file__).resolve().parent.parent / "docs" / "results"
+                   / "dem_rheology.json").read_text())
+GRAINS_MU_I = {"friction_angle": round(_FIT["friction_angle"], 2),
+               "friction_angle_fast": round(_FIT["friction_angle_fast"], 2),
+               "friction_i0": round(_FIT["I0"], 3)}
+
 #: the dense-regime drag alone, for the density scenes (eq 7's collisional pressure)
 DENSE_DRAG = {"solid_drag_model": "solidSolidEffectiveViscosity",
               "solid_hindrance_coefficient": 0.0, "solid_drag_cd": 0.02,
@@ -140,7 +148,7 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "scaled drum, default closures, kappa 0.5": ({"segregation_kappa": 0.5}, 2000),
     "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
     # the scaled drum with the mu(I) of its DEM grains (scripts/dem_rheology.py)
-    "calibrated drum, default closures": ({}, 2000),
+    "calibrated drum, default closures": (GRAINS_MU_I, 2000),
     # the density scenes (one size: no size-segregation force) under the
     # former closures (the hindrance lock), the dense-regime drag (below) and
     # mixture theory
@@ -165,7 +173,7 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
         DENSE_DRAG | {"collisional_pressure": "mixture"}, None),
 }
 #: a variant's name prefix -> its scene (every other variant runs the size scene)
-SCENE_PREFIXES = {"scaled drum": "scaled_size", "calibrated drum": "scaled_size_calibrated",
+SCENE_PREFIXES = {"scaled drum": "scaled_size", "calibrated drum": "scaled_size",
                   "scaled density": "scaled_density",
                   "density scene": "density", "fill 10 %": "fill10", "fill 15 %": "fill15",
                   "fill 20 %": "fill20"}

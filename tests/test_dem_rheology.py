@@ -78,17 +78,21 @@ def test_bad_input_names_the_parameter(capsys):
     assert "window" in capsys.readouterr().err
 
 
-def test_the_calibrated_scene_holds_the_written_fit():
-    """scaled_size_calibrated's mu(I) is docs/results/dem_rheology.json's fit, rounded."""
+def test_the_calibrated_drum_variant_takes_the_written_fit():
+    """segregation_study's "calibrated drum" runs scaled_size with the fit of
+    docs/results/dem_rheology.json (rounded), the one place it is written."""
     from pathlib import Path
+
+    from segregation_study import variant_scene
 
     fit = json.loads((Path(__file__).resolve().parent.parent / "docs" / "results"
                       / "dem_rheology.json").read_text())
-    scene = load_scene("scaled_size_calibrated")
+    scene = variant_scene("calibrated drum, default closures", 1400, 1.0)
     assert fit["fitted"] and fit["scene"] == "scaled_size_dem"
+    assert scene.name == "scaled_size"
     assert scene.friction_angle == pytest.approx(fit["friction_angle"], abs=0.01)
     assert scene.friction_angle_fast == pytest.approx(fit["friction_angle_fast"], abs=0.01)
-    assert scene.friction_i0 == pytest.approx(fit["I0"], abs=0.01)
+    assert scene.friction_i0 == pytest.approx(fit["I0"], abs=0.001)
 
 
 @requires_lammps
