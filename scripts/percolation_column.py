@@ -48,26 +48,11 @@ from foamlib import FoamFieldFile, FoamFile
 
 from cases.generate import generate
 from cases.scene import load_scene
+from mesh.box_mesh import box_block_mesh
 from postprocess.io import time_folders
 from postprocess.tables import require_positive, write_table
 
 SOLVER = "reactingMultiphaseEulerFoam"
-MESH = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
-scale 1;
-vertices ( (0 0 0) ({w} 0 0) ({w} {h} 0) (0 {h} 0) (0 0 0.01) ({w} 0 0.01) ({w} {h} 0.01) (0 {h} 0.01) );
-blocks ( hex (0 1 2 3 4 5 6 7) (1 {n} 1) simpleGrading (1 1 1) );
-boundary
-(
-    wall {{ type wall; faces ( (3 7 6 2) (1 5 4 0) ); }}
-    {sides}
-    front {{ type empty; faces ( (4 5 6 7) ); }}
-    back {{ type empty; faces ( (0 3 2 1) ); }}
-);
-"""
-#: the column's sides: symmetry planes (at rest), or a periodic pair (a chute)
-SIDES = {False: "sides { type symmetry; faces ( (0 4 7 3) (2 6 5 1) ); }",
-         True: "sides { type cyclic; neighbourPatch sidesRight; faces ( (0 4 7 3) ); }\n"
-               "    sidesRight { type cyclic; neighbourPatch sides; faces ( (2 6 5 1) ); }"}
 
 
 def column_case(folder: Path, overrides: dict, cells: int, height: float,
@@ -81,7 +66,7 @@ def column_case(folder: Path, overrides: dict, cells: int, height: float,
     scene = load_scene("size", write_format="ascii", stop_when_steady=False, **overrides)
     case = generate(scene, folder)
     (case / "system" / "blockMeshDict").write_text(
-        MESH.format(w=height / cells, h=height, n=cells, sides=SIDES[angle > 0]))
+        box_block_mesh(height / cells, height, 1, cells, "cyclic" if angle > 0 else "symmetry"))
     g = scene.gravity
     with FoamFile(case / "constant" / "g") as gravity:
         gravity["value"] = [g * math.sin(math.radians(angle)),

@@ -68,17 +68,6 @@ def stop_once_stepping(proc: subprocess.Popen, log: Path, steps: int = 5,
     return proc.communicate(timeout=timeout)
 
 
-BOX = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
-convertToMeters 1;
-vertices ( (0 0 0) ({L} 0 0) ({L} {H} 0) (0 {H} 0) (0 0 0.01) ({L} 0 0.01) ({L} {H} 0.01) (0 {H} 0.01) );
-blocks ( hex (0 1 2 3 4 5 6 7) ({nx} {ny} 1) simpleGrading (1 1 1) );
-boundary
-(
-    wall {{ type wall; faces ( (3 7 6 2) (0 4 7 3) (2 6 5 1) (1 5 4 0) ); }}
-    front {{ type empty; faces ( (4 5 6 7) ); }}
-    back {{ type empty; faces ( (0 3 2 1) ); }}
-);
-"""
 
 
 def box_case(tmp: Path, name: str, *, nx: int, ny: int, length: float, height: float,
@@ -86,11 +75,11 @@ def box_case(tmp: Path, name: str, *, nx: int, ny: int, length: float, height: f
     """A case of a scene (default: the three-phase size scene) on a blockMesh box."""
     from cases.generate import generate
     from cases.scene import load_scene
+    from mesh.box_mesh import box_block_mesh
 
     scene = load_scene(scene_name, **overrides)
     case = generate(scene, tmp / name)
-    (case / "system" / "blockMeshDict").write_text(
-        BOX.format(L=length, H=height, nx=nx, ny=ny))
+    (case / "system" / "blockMeshDict").write_text(box_block_mesh(length, height, nx, ny))
     run(["blockMesh"], case, "blockMesh")
     run(["cp", "-r", "0.orig", "0"], case, "cp")
     return case

@@ -60,3 +60,15 @@ def test_plane_mesh_matches_the_drum(coarse_case):
     assert mesh.areas.sum() == pytest.approx(math.pi * 0.2**2, rel=2e-3)
     assert all(len(p) == 4 for p in mesh.polygons)
     assert np.allclose(np.hypot(*mesh.wall_points.T), 0.2, rtol=1e-6)
+
+
+def test_the_box_mesh_names_its_side_patches_by_kind_and_rejects_another():
+    from mesh.box_mesh import box_block_mesh
+
+    assert "sides" not in box_block_mesh(0.1, 0.2, 4, 8)
+    assert "type symmetry" in box_block_mesh(0.1, 0.2, 4, 8, "symmetry")
+    cyclic = box_block_mesh(0.1, 0.2, 1, 8, "cyclic")
+    assert "neighbourPatch sidesRight" in cyclic and "neighbourPatch sides;" in cyclic
+    assert "(1 8 1)" in cyclic
+    with pytest.raises(ValueError, match="sides"):
+        box_block_mesh(0.1, 0.2, 4, 8, "periodic")
