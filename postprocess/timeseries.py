@@ -140,10 +140,10 @@ def fit_relaxation(t: np.ndarray, y: np.ndarray, min_r2: float = 0.9,
     if smooth_over is not None:
         y = centred_mean(t, y, smooth_over)
     ok = np.isfinite(t) & np.isfinite(y)
-    t, y = t[ok] - t[ok][0], y[ok]
     nan = math.nan
-    if len(t) < 5:
+    if np.count_nonzero(ok) < 5:
         return ExponentialFit(False, nan, nan, nan, nan, "fewer than 5 points")
+    t, y = t[ok] - t[ok][0], y[ok]
     sst = float(np.sum((y - y.mean()) ** 2))
     if sst <= 1e-30 * max(1.0, float(np.max(np.abs(y))) ** 2):
         return ExponentialFit(False, nan, nan, nan, nan, "the series does not change")

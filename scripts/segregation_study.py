@@ -149,6 +149,9 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
     # the scaled drum with the mu(I) of its DEM grains (scripts/dem_rheology.py)
     "calibrated drum, default closures": (GRAINS_MU_I, 2000),
+    # the same at half the Courant number and a 2e-3 s cap: does the step make it diverge?
+    "calibrated drum, default closures, maxCo 0.5": (
+        GRAINS_MU_I | {"max_co": 0.5, "max_delta_t": 2e-3}, 2000),
     # the density scenes (one size: no size-segregation force) under the
     # former closures (the hindrance lock), the dense-regime drag (below) and
     # mixture theory

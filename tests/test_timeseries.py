@@ -127,3 +127,9 @@ def test_a_relaxation_under_write_to_write_scatter_is_fitted_on_its_centred_mean
     assert smooth.fitted and smooth.r2 > raw.r2
     assert smooth.tau == pytest.approx(0.3, rel=0.1)
     assert smooth.y_inf == pytest.approx(0.1, abs=0.01)
+
+
+def test_a_series_shorter_than_the_smoothing_span_is_declined_not_an_error():
+    t = np.linspace(0, 0.05, 6)
+    fit = fit_relaxation(t, t, smooth_over=0.1)
+    assert not fit.fitted and "fewer than 5" in fit.reason
