@@ -18,6 +18,12 @@ _LEFT, _RIGHT = "(0 4 7 3)", "(2 6 5 1)"
 _FLOOR_LID = "(3 7 6 2) (1 5 4 0)"
 
 
+#: the side patches of each kind of ``sides``: name -> type (the fields'
+#: boundary conditions on them are of the same type)
+SIDE_PATCHES = {"wall": {}, "symmetry": {"sides": "symmetry"},
+                "cyclic": {"sides": "cyclic", "sidesRight": "cyclic"}}
+
+
 def box_block_mesh(length: float, height: float, nx: int, ny: int, sides: str = "wall") -> str:
     """The ``system/blockMeshDict`` text of the box (see the module docstring)."""
     if sides == "wall":

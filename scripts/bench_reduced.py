@@ -53,6 +53,7 @@ sys.path.insert(0, str(ROOT))
 from cases.generate import generate  # noqa: E402
 from cases.restart import restore  # noqa: E402
 from cases.scene import load_scene  # noqa: E402
+from cases.variants import case_folder  # noqa: E402
 from postprocess.compare import compare  # noqa: E402
 from postprocess.core import bed_centroid, radial_index  # noqa: E402
 from postprocess.indices import WINDOW, WindowMap, bed_samples, mixing_indices  # noqa: E402
@@ -86,18 +87,23 @@ def measures(case: DrumCase, time_: float) -> dict[str, float]:
             "radial_segregation": radial_segregation(aa, ab, mesh.centres, mesh.areas, 0.3)}
 
 
-#: the full runs under the bidisperse default (scripts/segregation_study.py's
-#: cases, packed with ``drum-case pack CASE -o docs/results/segregation/<case>.tar.xz``):
-#: scene -> the archive's name
-DEFAULT_RUNS = {"size": "default_closures__5456_cells", "fill10": "fill_10____default_closures",
-                "fill15": "fill_15____default_closures", "fill20": "fill_20____default_closures"}
+#: the full runs under the bidisperse default: scene -> its variant of
+#: scripts/segregation_study.py, whose case is packed with ``drum-case pack
+#: CASE -o docs/results/segregation/<case folder>.tar.xz``
+DEFAULT_RUNS = {"size": "default closures, 5456 cells", "fill10": "fill 10 %, default closures",
+                "fill15": "fill 15 %, default closures", "fill20": "fill 20 %, default closures"}
 #: the references ``--reference`` chooses from
 REFERENCES = ("default", "study")
 
 
 def default_archive(scene: str) -> Path:
     """The archive of ``scene``'s full run under the bidisperse default (it may be absent)."""
-    return RESULTS / "segregation" / f"{DEFAULT_RUNS[scene]}.tar.xz"
+    return case_folder(RESULTS / "segregation", DEFAULT_RUNS[scene]).with_suffix(".tar.xz")
+
+
+def default_case(workdir: Path, scene: str) -> Path:
+    """Where :func:`full_reference` restores ``scene``'s run under the default."""
+    return workdir / f"default_{scene}"
 
 
 def full_reference(scene: str, workdir: Path, which: str = "study"
@@ -109,13 +115,13 @@ def full_reference(scene: str, workdir: Path, which: str = "study"
     ``docs/results/<scene>/``, under the closures of its day).
     """
     if which == "default" and default_archive(scene).exists():
-        case_dir = workdir / f"default_{scene}"
+        case_dir = default_case(workdir, scene)
         if not (case_dir / "scene.json").exists():
             restore(default_archive(scene), case_dir)
         case = DrumCase(case_dir)
         t = case.times()[-1]
         return case, measures(case, t), (f"full run under the default"
-                                         f" ({DEFAULT_RUNS[scene]}), snapshot t = {t:g} s")
+                                         f" ({case_folder(Path(), DEFAULT_RUNS[scene]).name}), snapshot t = {t:g} s")
     folder = RESULTS / scene
     archive = folder / "restart.tar.xz"
     if archive.exists():
@@ -265,7 +271,7 @@ def full_row(scene: str, full: DrumCase | None, ref: dict[str, float], ref_text:
     study summary: its angle is the mean of ``postProcessing/bed.csv`` over
     its last revolution, its cost that of its run status.
     """
-    if full is not None and full.path.name.startswith("default_"):
+    if full is not None and full.path == default_case(full.path.parent, scene):
         from postprocess.tables import read_table
 
         status = json.loads((full.path / "postProcessing" / "run_status.json").read_text())
@@ -367,8 +373,9 @@ def maps(workdir: Path, path: Path, scene: str = "fill15") -> Path:
     from postprocess.core import study_montage
 
     # the run under the default where it was the reference, else the study's
-    full = next(f for f in (workdir / f"default_{scene}", workdir / f"full_{scene}")
-                if (f / "scene.json").exists() or f.name.startswith("full_"))
+    full = default_case(workdir, scene)
+    if not (full / "scene.json").exists():
+        full = workdir / f"full_{scene}"
     cases = [DrumCase(full), DrumCase(workdir / f"{scene}_analytic"),
              DrumCase(workdir / f"{scene}_from_run")]
     return study_montage(cases, path, labels=[f"{scene}: multi-fluid (KTGF), its last time",

@@ -70,6 +70,12 @@ from postprocess.tables import markdown_table, require_positive, write_table
 PACKING = 0.6
 
 
+def mean_diameter(scene: Scene) -> float:
+    """The scene's grains' volume-weighted mean diameter."""
+    total = sum(p.fraction for p in scene.phases)
+    return sum(p.fraction * p.diameter for p in scene.phases) / total
+
+
 @dataclass(frozen=True)
 class Chute:
     """The geometry and grains of one inclined-plane flow."""
@@ -85,9 +91,7 @@ class Chute:
 
     @property
     def d_mean(self) -> float:
-        """The grains' volume-weighted mean diameter."""
-        total = sum(p.fraction for p in self.scene.phases)
-        return sum(p.fraction * p.diameter for p in self.scene.phases) / total
+        return mean_diameter(self.scene)
 
     def counts(self) -> list[int]:
         """Grains of each phase: the layer's solids volume in the phases' shares."""
@@ -115,31 +119,30 @@ def random_layer(chute: Chute, seed: int) -> tuple[np.ndarray, np.ndarray, float
     rng = np.random.default_rng(seed)
     d_l = chute.d_large
     y0, top = d_l, d_l + 3 * chute.depth
-    placed: list[np.ndarray] = []
-    radii: list[float] = []
-    kinds: list[int] = []
-    order = sorted(range(len(chute.scene.phases)), key=lambda i: -chute.scene.phases[i].diameter)
     counts = chute.counts()
+    placed = np.empty((sum(counts), 3))
+    radii = np.empty(sum(counts))
+    kinds = np.empty(sum(counts), dtype=int)
+    n = 0
+    order = sorted(range(len(chute.scene.phases)), key=lambda i: -chute.scene.phases[i].diameter)
     for k in order:
         r = 0.5 * chute.scene.phases[k].diameter
         for _ in range(counts[k]):
             for _try in range(100000):
                 p = np.array([chute.length * rng.random(), y0 + r + (top - y0 - 2 * r) * rng.random(),
                               chute.width * rng.random()])
-                if placed:
-                    dd = np.array(placed) - p
-                    dd[:, 0] -= chute.length * np.round(dd[:, 0] / chute.length)
-                    dd[:, 2] -= chute.width * np.round(dd[:, 2] / chute.width)
-                    if np.any(np.einsum("ij,ij->i", dd, dd) < (r + np.array(radii)) ** 2):
-                        continue
-                placed.append(p)
-                radii.append(r)
-                kinds.append(k)
+                dd = placed[:n] - p
+                dd[:, 0] -= chute.length * np.round(dd[:, 0] / chute.length)
+                dd[:, 2] -= chute.width * np.round(dd[:, 2] / chute.width)
+                if np.any(np.einsum("ij,ij->i", dd, dd) < (r + radii[:n]) ** 2):
+                    continue
+                placed[n], radii[n], kinds[n] = p, r, k
+                n += 1
                 break
             else:
                 raise SystemExit(f"dem_rheology: cannot place {counts[k]} grains of"
                                  f" {chute.scene.phases[k].name}; give a larger --length")
-    return np.array(placed), np.array(kinds, dtype=int), top
+    return placed, kinds, top
 
 
 def write_input(chute: Chute, angle: float, folder: Path, time: float, dump_interval: float,
@@ -342,8 +345,7 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"parameter 'angles': {a} deg is not in (0, 60)")
     scene = load_scene(args.scene)
     d_l = max(p.diameter for p in scene.phases)
-    chute = Chute(scene, args.length * d_l, args.width * d_l, 0.0)
-    chute = Chute(scene, chute.length, chute.width, args.depth * chute.d_mean)
+    chute = Chute(scene, args.length * d_l, args.width * d_l, args.depth * mean_diameter(scene))
     print(f"{args.scene}: {sum(chute.counts())} grains ({', '.join(f'{n} of {p.name}' for n, p in zip(chute.counts(), scene.phases))}),"
           f" a layer of {1e3 * chute.depth:.1f} mm on a {1e3 * chute.length:.0f} x"
           f" {1e3 * chute.width:.0f} mm base", flush=True)

@@ -48,7 +48,7 @@ from foamlib import FoamFieldFile, FoamFile
 
 from cases.generate import generate
 from cases.scene import load_scene
-from mesh.box_mesh import box_block_mesh
+from mesh.box_mesh import SIDE_PATCHES, box_block_mesh
 from postprocess.io import time_folders
 from postprocess.tables import require_positive, write_table
 
@@ -66,7 +66,7 @@ def column_case(folder: Path, overrides: dict, cells: int, height: float,
     scene = load_scene("size", write_format="ascii", stop_when_steady=False, **overrides)
     case = generate(scene, folder)
     (case / "system" / "blockMeshDict").write_text(
-        box_block_mesh(height / cells, height, 1, cells, "cyclic" if angle > 0 else "symmetry"))
+        box_block_mesh(height / cells, height, 1, cells, side_kind(angle)))
     g = scene.gravity
     with FoamFile(case / "constant" / "g") as gravity:
         gravity["value"] = [g * math.sin(math.radians(angle)),
@@ -81,16 +81,18 @@ def column_case(folder: Path, overrides: dict, cells: int, height: float,
     return case
 
 
-def set_boundaries(time: Path, periodic: bool = False) -> None:
-    """The sides of every field of ``time`` (symmetry, or cyclic); a still floor and lid for U."""
+def side_kind(angle: float) -> str:
+    """The column's sides (:data:`mesh.box_mesh.SIDE_PATCHES`): periodic for a chute."""
+    return "cyclic" if angle > 0 else "symmetry"
+
+
+def set_boundaries(time: Path, sides: str) -> None:
+    """The ``sides`` patches' type on every field of ``time``; a still floor and lid for U."""
     for f in time.iterdir():
         if f.is_file():
             with FoamFieldFile(f) as field:
-                if periodic:
-                    field.boundary_field["sides"] = {"type": "cyclic"}
-                    field.boundary_field["sidesRight"] = {"type": "cyclic"}
-                else:
-                    field.boundary_field["sides"] = {"type": "symmetry"}
+                for patch, kind in SIDE_PATCHES[sides].items():
+                    field.boundary_field[patch] = {"type": kind}
                 if f.name.startswith("U."):
                     field.boundary_field["wall"] = {"type": "noSlip"}
 
@@ -142,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
                         ("alpha.air", 1 - alpha)):
         with FoamFieldFile(settle / "0" / name) as f:
             f.internal_field = value
-    set_boundaries(settle / "0", periodic=args.angle > 0)
+    set_boundaries(settle / "0", side_kind(args.angle))
     run_solver(settle)
     settled = time_folders(settle)[-1][1]
     scene = load_scene("size")

@@ -39,6 +39,8 @@ def have_openfoam() -> bool:
 
 requires_openfoam = pytest.mark.skipif(
     not have_openfoam(), reason="OpenFOAM environment missing: run ./Alltest (sources scripts/env.sh)")
+requires_lammps = pytest.mark.skipif(shutil.which("lmp") is None,
+                                     reason="LAMMPS (lmp) missing: run scripts/setup")
 
 
 def run(cmd: list[str], cwd: Path, log: str) -> subprocess.CompletedProcess:
@@ -66,8 +68,6 @@ def stop_once_stepping(proc: subprocess.Popen, log: Path, steps: int = 5,
         time.sleep(1)
     proc.send_signal(signal.SIGTERM)
     return proc.communicate(timeout=timeout)
-
-
 
 
 def box_case(tmp: Path, name: str, *, nx: int, ny: int, length: float, height: float,

@@ -7,7 +7,6 @@ from __future__ import annotations
 import json
 import math
 import re
-import shutil
 import signal
 import subprocess
 import sys
@@ -21,12 +20,10 @@ from scipy.spatial import cKDTree
 from cases.dem import (dem_steps, dump_files, generate_dem, hertz_restitution, restart_files,
                        tsuji_alpha, tsuji_input, wall_grains)
 from cases.scene import SceneError, dem_grain_counts, dem_slab_depth, load_scene
-from conftest import requires_openfoam, run
+from conftest import requires_lammps, requires_openfoam, run
 from postprocess.coarse_grain import read_dump
 
 ROOT = Path(__file__).resolve().parent.parent
-requires_lammps = pytest.mark.skipif(shutil.which("lmp") is None,
-                                     reason="LAMMPS (lmp) missing: run scripts/setup")
 
 
 def test_generator_rejects_too_many_grains_naming_count_and_remedy():

@@ -5,16 +5,14 @@ from __future__ import annotations
 import csv
 import json
 import math
-import shutil
 
 import numpy as np
 import pytest
 
 from cases.scene import load_scene
+from conftest import requires_lammps
 from postprocess.coarse_grain import Grains
 
-requires_lammps = pytest.mark.skipif(shutil.which("lmp") is None,
-                                     reason="LAMMPS (lmp) missing: run scripts/setup")
 
 
 def test_the_fit_recovers_a_mu_i_law_and_declines_with_too_few_steady_flows():
