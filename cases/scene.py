@@ -225,6 +225,12 @@ class Scene:
     n_outer_correctors: int = 3
     n_correctors: int = 1
     n_alpha_subcycles: int = 2
+    #: MULES extremaCoeff of the alpha equations: 0 keeps each cell's phase
+    #: fraction within its neighbours' old range, which also holds back a
+    #: segregation flux where the mixture's own flux is small (a sheared
+    #: cell's fines sink less far than their fluxes carry them;
+    #: docs/segregation.md); 1 lets the global bounds alone limit it
+    mules_extrema_coeff: float = 0.0
     #: absolute tolerance of the final p_rgh solve: GAMG stalls at a round-off
     #: floor that grows with the cell count (1000 iterations a solve below it)
     pressure_tolerance: float = 1e-7
@@ -601,6 +607,9 @@ def validate(scene: Scene) -> None:
     if not 0.0 < scene.alpha_initial < scene.alpha_max < 1.0:
         raise SceneError("parameters 'alpha_initial' < 'alpha_max' < 1 are required, got"
                          f" {scene.alpha_initial} and {scene.alpha_max}")
+    if scene.mules_extrema_coeff < 0.0:
+        raise SceneError(f"parameter 'mules_extrema_coeff' must be >= 0, got"
+                         f" {scene.mules_extrema_coeff}")
     if not 0.0 <= scene.alpha_min_friction < scene.alpha_max:
         raise SceneError(f"parameter 'alpha_min_friction' must lie in [0, alpha_max), got"
                          f" {scene.alpha_min_friction}")

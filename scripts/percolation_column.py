@@ -22,6 +22,12 @@ stages of reactingMultiphaseEulerFoam with the scene's closures:
 
 With ``--angle`` the column is an inclined chute (periodic sides, gravity
 tilted along the floor), the weight that of the bed normal to the floor.
+With ``--lid-speed`` it is a shear cell: periodic sides, gravity normal to
+the floor, the bed filling the cell (``--bed`` is the height) and the lid,
+a wall of its own, moving along x at that speed through both stages, so
+the bed shears and its viscosity stays finite. ``--fines-on-top`` starts
+the settling stage with the fines above the large grains (the two halves
+of the bed) instead of mixed.
 If the percolation stage fails, the table holds the settled state alone
 and the script exits 1.
 
@@ -53,20 +59,26 @@ from postprocess.io import time_folders
 from postprocess.tables import require_positive, write_table
 
 SOLVER = "reactingMultiphaseEulerFoam"
+#: the step controls the command line may set: option -> scene parameter
+STEP_CONTROLS = {"max_co": "max_co", "max_delta_t": "max_delta_t",
+                 "alpha_subcycles": "n_alpha_subcycles",
+                 "outer_correctors": "n_outer_correctors",
+                 "extrema_coeff": "mules_extrema_coeff"}
 
 
 def column_case(folder: Path, overrides: dict, cells: int, height: float,
-                angle: float = 0.0) -> Path:
+                angle: float = 0.0, lid: bool = False) -> Path:
     """The size scene with ``overrides`` on the column's mesh (no fields set yet).
 
     With an ``angle`` [deg] the column is an inclined chute: periodic sides
-    and gravity tilted by ``angle`` along x.
+    and gravity tilted by ``angle`` along x. With ``lid`` the lid is a patch
+    of its own (a shear cell's moving wall) and the sides are periodic.
     """
     shutil.rmtree(folder, ignore_errors=True)
     scene = load_scene("size", write_format="ascii", stop_when_steady=False, **overrides)
     case = generate(scene, folder)
     (case / "system" / "blockMeshDict").write_text(
-        box_block_mesh(height / cells, height, 1, cells, side_kind(angle)))
+        box_block_mesh(height / cells, height, 1, cells, side_kind(angle, lid), lid=lid))
     g = scene.gravity
     with FoamFile(case / "constant" / "g") as gravity:
         gravity["value"] = [g * math.sin(math.radians(angle)),
@@ -81,13 +93,16 @@ def column_case(folder: Path, overrides: dict, cells: int, height: float,
     return case
 
 
-def side_kind(angle: float) -> str:
-    """The column's sides (:data:`mesh.box_mesh.SIDE_PATCHES`): periodic for a chute."""
-    return "cyclic" if angle > 0 else "symmetry"
+def side_kind(angle: float, lid: bool = False) -> str:
+    """The column's sides (:data:`mesh.box_mesh.SIDE_PATCHES`): periodic for a chute
+    or a shear cell."""
+    return "cyclic" if angle > 0 or lid else "symmetry"
 
 
-def set_boundaries(time: Path, sides: str) -> None:
-    """The ``sides`` patches' type on every field of ``time``; a still floor and lid for U."""
+def set_boundaries(time: Path, sides: str, lid_speed: float | None = None) -> None:
+    """The ``sides`` patches' type on every field of ``time``; a still floor (and
+    lid) for U. With ``lid_speed`` the patch ``lid`` takes the wall's condition
+    of every field but U, which moves along x at that speed."""
     for f in time.iterdir():
         if f.is_file():
             with FoamFieldFile(f) as field:
@@ -95,6 +110,10 @@ def set_boundaries(time: Path, sides: str) -> None:
                     field.boundary_field[patch] = {"type": kind}
                 if f.name.startswith("U."):
                     field.boundary_field["wall"] = {"type": "noSlip"}
+                if lid_speed is not None:
+                    field.boundary_field["lid"] = (
+                        {"type": "fixedValue", "value": [lid_speed, 0.0, 0.0]}
+                        if f.name.startswith("U.") else dict(field.boundary_field["wall"]))
 
 
 def run_solver(case: Path) -> None:
@@ -111,6 +130,41 @@ def field(time: Path, name: str, component: int | None = None) -> np.ndarray:
     return v[:, component] if component is not None else v
 
 
+def weight_force(a_s: np.ndarray, a_l: np.ndarray, f_s: np.ndarray, rho: float, g: float,
+                 angle: float = 0.0) -> np.ndarray:
+    """The partition force on the fines, ``(phi_s - f_s) alpha rho g`` along -y [N/m3],
+    where the contact pressure's gradient carries the bed's weight normal to the floor.
+
+    The closure applies ``-(f_s - phi_s) grad p`` (solidSolidSegregation,
+    term 1); with ``grad p = -alpha rho g cos(angle) e_y`` this is the force
+    behind seed 001's percolation velocity (eq 19), free of the cell-scale
+    noise of the written pressure's gradient.
+    """
+    a = a_s + a_l
+    phi_s = a_s / np.maximum(a, 1e-12)
+    return -(phi_s - f_s) * a * rho * g * math.cos(math.radians(angle))
+
+
+def gap_rate(a_s: np.ndarray, a_l: np.ndarray, w: np.ndarray) -> float:
+    """The rate [m/s] at which a relative velocity ``w = u_s - u_l`` (normal to
+    the floor) moves the fines' and the large grains' centroids apart.
+
+    The fines' flux relative to the solids' mean is ``a_s a_l / a w``; summed
+    over the bed cells (solids above 0.3) and divided by each species'
+    volume it moves the two centroids apart.
+    """
+    a = a_s + a_l
+    w = np.where(a > 0.3, w, 0.0)
+    return float((a_s * a_l / np.maximum(a, 1e-12) * w).sum() * (1 / a_s.sum() + 1 / a_l.sum()))
+
+
+def interior(values: np.ndarray) -> float:
+    """The mean of a column's cell values over its middle half, clear of the
+    floor's and the lid's no-slip layers."""
+    n = len(values)
+    return float(np.mean(values[n // 4:n - n // 4]))
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cells", type=int, default=15)
@@ -124,27 +178,51 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--max-nut", type=float, default=1000.0)
     parser.add_argument("--angle", type=float, default=0.0,
                         help="the chute's inclination [deg] (0: the column at rest)")
+    parser.add_argument("--lid-speed", type=float, default=None,
+                        help="a shear cell: the lid's speed along x [m/s]")
+    parser.add_argument("--fines-on-top", action="store_true",
+                        help="settle from the fines above the large grains")
+    parser.add_argument("--max-co", type=float, default=None,
+                        help="the solver's Courant number (default: the scene's)")
+    parser.add_argument("--max-delta-t", type=float, default=None,
+                        help="the solver's largest step [s] (default: the scene's)")
+    parser.add_argument("--alpha-subcycles", type=int, default=None,
+                        help="the alpha equation's sub-cycles (default: the scene's)")
+    parser.add_argument("--outer-correctors", type=int, default=None,
+                        help="the PIMPLE outer correctors (default: the scene's)")
+    parser.add_argument("--extrema-coeff", type=float, default=None,
+                        help="MULES extremaCoeff of the alpha equations (default: the scene's)")
     parser.add_argument("--workdir", type=Path, default=Path("run/percolation_column"))
     parser.add_argument("-o", "--output", type=Path, default=Path("docs/results/percolation_column.csv"))
     args = parser.parse_args(argv)
     require_positive(parser, args, "cells", "height", "bed", "alpha", "settle", "sim_time",
                      "cd", "shear_rate_floor", "max_nut")
+    for name in ("lid_speed", "max_co", "max_delta_t", "alpha_subcycles", "outer_correctors"):
+        if getattr(args, name) is not None:
+            require_positive(parser, args, name)
+    if args.lid_speed is not None and args.angle:
+        parser.error("parameter '--lid-speed' makes a shear cell: give it no '--angle'")
+    lid = args.lid_speed is not None
     closures = {"solid_drag_cd": args.cd, "solid_drag_shear_rate_floor": args.shear_rate_floor,
                 "max_nut": args.max_nut, "segregation_shear_rate": 0.0,
-                "closure_diagnostics": True}
+                "closure_diagnostics": True,
+                **{key: getattr(args, name) for name, key in STEP_CONTROLS.items()
+                   if getattr(args, name) is not None}}
     # 1. settle, no force
     settle = column_case(args.workdir / "settle", {**closures, "end_time": args.settle,
                                                    "write_interval": args.settle,
                                                    "segregation_stress_fraction": "none"},
-                         args.cells, args.height, args.angle)
+                         args.cells, args.height, args.angle, lid)
     shutil.copytree(settle / "0.orig", settle / "0")
     y = (np.arange(args.cells) + 0.5) * args.height / args.cells
-    alpha = args.alpha * 0.5 * (1 - np.tanh((y - args.bed) / (args.height / args.cells)))
-    for name, value in (("alpha.small", alpha / 2), ("alpha.large", alpha / 2),
+    bed = args.height if lid else args.bed
+    alpha = args.alpha * 0.5 * (1 - np.tanh((y - bed) / (args.height / args.cells)))
+    share = np.where(y > bed / 2, 1.0, 0.0) if args.fines_on_top else np.full_like(y, 0.5)
+    for name, value in (("alpha.small", alpha * share), ("alpha.large", alpha * (1 - share)),
                         ("alpha.air", 1 - alpha)):
         with FoamFieldFile(settle / "0" / name) as f:
             f.internal_field = value
-    set_boundaries(settle / "0", side_kind(args.angle))
+    set_boundaries(settle / "0", side_kind(args.angle, lid), args.lid_speed)
     run_solver(settle)
     settled = time_folders(settle)[-1][1]
     scene = load_scene("size")
@@ -160,14 +238,16 @@ def main(argv: list[str] | None = None) -> int:
           f" total solids {solids[0]:.3f} at the floor, {solids[-1]:.3f} under the lid;"
           f" the solids' largest speed along the floor {speed:.2f} m/s")
     settled_row = {"time_s": float(settled.name), "gap_mm": np.nan, "rate_mm_s": np.nan,
-                   "predicted_mm_s": np.nan, "floor_pressure_pa": floor, "weight_pa": weight,
+                   "flux_rate_mm_s": np.nan, "predicted_mm_s": np.nan,
+                   "w_interior_mm_s": np.nan, "w_predicted_mm_s": np.nan, "floor_pressure_pa": floor, "weight_pa": weight,
                    "max_nut": args.max_nut, "angle_deg": args.angle,
+                   "lid_speed_m_s": args.lid_speed if lid else 0.0,
                    "solids_floor": solids[0], "solids_lid": solids[-1], "max_speed_m_s": speed}
     # 2. percolate from the settled state
     end = args.settle + args.sim_time
     perc = column_case(args.workdir / "percolate", {**closures, "end_time": end,
                                                     "write_interval": args.sim_time / 10},
-                       args.cells, args.height, args.angle)
+                       args.cells, args.height, args.angle, lid)
     shutil.copytree(settled, perc / settled.name)
     with FoamFile(perc / "system" / "controlDict") as cd:
         cd["startFrom"] = "latestTime"
@@ -180,20 +260,37 @@ def main(argv: list[str] | None = None) -> int:
     rows, previous = [], None
     for _, t in time_folders(perc):
         a_s, a_l = field(t, "alpha.small"), field(t, "alpha.large")
-        a = a_s + a_l
         gap = float((a_s * y).sum() / a_s.sum() - (a_l * y).sum() / a_l.sum())
-        predicted = np.nan          # the settled time: no force written yet
-        if (t / "segregationForce.smallInLarge").exists():
-            force = field(t, "segregationForce.smallInLarge", 1)
-            w = np.where(a > 0.3, force / np.maximum(field(t, "Kd.smallAndLarge"), 1e-30), 0.0)
-            predicted = float((a_s * a_l / np.maximum(a, 1e-12) * w).sum()
-                              * (1 / a_s.sum() + 1 / a_l.sum()))
+        w = field(t, "U.small", 1) - field(t, "U.large", 1)
+        # the closures' relative velocity where the contact pressure carries
+        # the weight (NaN at the settled time: no stress fraction written yet)
+        w_closure = np.full_like(w, np.nan)
+        if (t / "stressFraction.smallInLarge").exists():
+            w_closure = weight_force(a_s, a_l, field(t, "stressFraction.smallInLarge"), rho,
+                                     scene.gravity, args.angle) / field(t, "Kd.smallAndLarge")
         rate = ((gap - previous[1]) / (float(t.name) - previous[0]) if previous else np.nan)
         rows.append({**settled_row, "time_s": float(t.name), "gap_mm": 1e3 * gap,
-                     "rate_mm_s": 1e3 * rate, "predicted_mm_s": 1e3 * predicted})
+                     "rate_mm_s": 1e3 * rate,
+                     "flux_rate_mm_s": 1e3 * gap_rate(a_s, a_l, w),
+                     "predicted_mm_s": 1e3 * gap_rate(a_s, a_l, w_closure),
+                     "w_interior_mm_s": 1e3 * interior(w),
+                     "w_predicted_mm_s": 1e3 * interior(w_closure)})
         previous = (float(t.name), gap)
-        print(f"t = {t.name:>6s} s: gap {1e3 * gap:+8.3f} mm, rate {1e3 * rate:+8.3f} mm/s,"
-              f" the closures' {1e3 * predicted:+8.3f} mm/s")
+        r = rows[-1]
+        print(f"t = {t.name:>6s} s: gap {r['gap_mm']:+8.3f} mm, rate {r['rate_mm_s']:+8.4f} mm/s"
+              f" (its fluxes' {r['flux_rate_mm_s']:+8.4f}, the closures' {r['predicted_mm_s']:+8.4f});"
+              f" fines against large in the middle half {r['w_interior_mm_s']:+8.4f} mm/s"
+              f" (the closures' {r['w_predicted_mm_s']:+8.4f})")
+    times = np.array([r["time_s"] for r in rows])
+    slope = float(np.polyfit(times, [r["gap_mm"] for r in rows], 1)[0])
+
+    def mean(key: str) -> float:
+        return float(np.nanmean([r[key] for r in rows[1:]]))
+
+    print(f"over {times[-1] - times[0]:g} s: the gap falls at {slope:+.4f} mm/s (least squares);"
+          f" its fluxes' mean {mean('flux_rate_mm_s'):+.4f}, the closures' on the weight"
+          f" {mean('predicted_mm_s'):+.4f}; in the middle half the fines sink through the large"
+          f" at {mean('w_interior_mm_s'):+.4f} mm/s, the closures' {mean('w_predicted_mm_s'):+.4f}")
     write_table(args.output, rows)
     return 0
 

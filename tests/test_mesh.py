@@ -72,3 +72,12 @@ def test_the_box_mesh_names_its_side_patches_by_kind_and_rejects_another():
     assert "(1 8 1)" in cyclic
     with pytest.raises(ValueError, match="sides"):
         box_block_mesh(0.1, 0.2, 4, 8, "periodic")
+
+
+def test_the_box_mesh_can_give_its_lid_a_patch_of_its_own():
+    from mesh.box_mesh import box_block_mesh
+
+    closed, cell = box_block_mesh(0.1, 0.2, 1, 8, "cyclic"), box_block_mesh(0.1, 0.2, 1, 8, "cyclic", lid=True)
+    assert "lid" not in closed and "(1 5 4 0) (3 7 6 2)" in closed
+    assert "wall { type wall; faces ( (1 5 4 0) ); }" in cell
+    assert "lid { type wall; faces ( (3 7 6 2) ); }" in cell

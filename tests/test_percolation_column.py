@@ -1,4 +1,4 @@
-"""scripts/percolation_column.py: the column at rest, and what carries its weight."""
+"""scripts/percolation_column.py: the column at rest, what carries its weight, and the shear cell's percolation."""
 
 from __future__ import annotations
 
@@ -29,3 +29,39 @@ def test_the_frictional_viscosity_not_the_contact_pressure_holds_a_column_at_res
         ratios[cap] = float(rows[0]["floor_pressure_pa"]) / float(rows[0]["weight_pa"])
     assert ratios[1000.0] > 10, ratios
     assert 0.5 < ratios[0.01] < 2, ratios
+
+
+SHEAR_CELL = ["--lid-speed", "0.1", "--alpha", "0.56", "--cells", "24", "--height", "0.024",
+              "--settle", "0.5", "--sim-time", "0.5", "--max-nut", "0.01",
+              "--shear-rate-floor", "0.1", "--max-delta-t", "2e-4"]
+
+
+def _percolation_rows(tmp_path, name: str, *extra: str) -> list[dict]:
+    from percolation_column import main
+
+    out = tmp_path / f"{name}.csv"
+    assert main([*SHEAR_CELL, *extra, "--workdir", str(tmp_path / name), "-o", str(out)]) == 0
+    return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(open(out))][1:]
+
+
+@pytest.mark.slow
+def test_a_sheared_cells_fines_sink_through_the_large_at_the_closures_speed(tmp_path):
+    """In a shear cell (a lid at 0.1 m/s over a 24 mm bed of the size scene's
+    mixture) the contact pressure carries the weight and the fines sink
+    through the large grains at the partition force's speed over the pair's
+    drag, (phi_s - f_s) alpha rho g / K, to 2 % in the bed's middle half.
+    With MULES's extremaCoeff 1 the two centroids part at the rate the
+    solids' fluxes carry them, to 2 %: with 2 alpha sub-cycles and 3 outer
+    correctors v1912 advanced the fractions 3 times per step until
+    scripts/patches/reactingMultiphaseSystem-alphaSubCycleOldTime.patch.
+    Under the scenes' extremaCoeff 0 MULES holds the parting back (about
+    0.77 of the fluxes' rate), never beyond it."""
+    free = _percolation_rows(tmp_path, "extrema1", "--extrema-coeff", "1")
+    for r in free:
+        assert r["w_interior_mm_s"] < 0
+        assert r["w_interior_mm_s"] == pytest.approx(r["w_predicted_mm_s"], rel=0.02)
+        assert r["rate_mm_s"] < 0
+        assert r["rate_mm_s"] == pytest.approx(r["flux_rate_mm_s"], rel=0.02)
+    held = _percolation_rows(tmp_path, "extrema0")
+    for r in held[1:]:
+        assert 0.5 < r["rate_mm_s"] / r["flux_rate_mm_s"] < 1.0, r
