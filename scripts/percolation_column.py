@@ -27,7 +27,8 @@ the floor, the bed filling the cell (``--bed`` is the height) and the lid,
 a wall of its own, moving along x at that speed through both stages, so
 the bed shears and its viscosity stays finite. ``--fines-on-top`` starts
 the settling stage with the fines above the large grains (the two halves
-of the bed) instead of mixed.
+of the bed) instead of mixed, and settles it under the volume-fraction
+stress partition (no partition force, the mixture-pressure term kept).
 If the percolation stage fails, the table holds the settled state alone
 and the script exits 1.
 
@@ -208,10 +209,13 @@ def main(argv: list[str] | None = None) -> int:
                 "closure_diagnostics": True,
                 **{key: getattr(args, name) for name, key in STEP_CONTROLS.items()
                    if getattr(args, name) is not None}}
-    # 1. settle, no force
+    # 1. settle, no force; a layered bed keeps the segregation model's
+    # mixture-pressure term (f = phi: no partition force), without which the
+    # solver's own composition diffusion mixes the layers within 0.5 s
+    settle_fraction = "volumeFraction" if args.fines_on_top else "none"
     settle = column_case(args.workdir / "settle", {**closures, "end_time": args.settle,
                                                    "write_interval": args.settle,
-                                                   "segregation_stress_fraction": "none"},
+                                                   "segregation_stress_fraction": settle_fraction},
                          args.cells, args.height, args.angle, lid)
     shutil.copytree(settle / "0.orig", settle / "0")
     y = (np.arange(args.cells) + 0.5) * args.height / args.cells

@@ -145,6 +145,8 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "default closures": ({}, None),
     "default closures, 5456 cells": ({}, 5500),
     "default closures, 21824 cells": ({}, 22000),
+    # one PIMPLE outer corrector instead of 3 (issue 25's outer-loop lever)
+    "default closures, 5456 cells, 1 outer corrector": ({"n_outer_correctors": 1}, 5500),
     "scaled drum, default closures, kappa 0.5": ({"segregation_kappa": 0.5}, 2000),
     "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
     # the scaled drum with the mu(I) of its DEM grains (scripts/dem_rheology.py)
