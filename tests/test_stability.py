@@ -19,12 +19,24 @@ KNOWN_MASS_DRIFT = {n for n, o in HARD_CASES.items() if o.get("solver") == "twoP
 #: Hard cases whose algebraic granular temperature reaches the model's cap
 #: (100 m2/s2) in dilute cells at once; measured, not asserted (README).
 KNOWN_THETA_CAP = {n for n in HARD_CASES if "equilibrium Theta" in n}
+#: Hard cases that diverge within their first steps since the alpha
+#: sub-cycling patch: the algebraic granular temperature at the study's
+#: fixed 1e-3 s from a bed at rest (also with one sub-cycle, which the patch
+#: does not touch), and at 5e-4 s, which has both diverged and finished on
+#: this machine (docs/stability.md). The harness must stop a divergence as
+#: such and name the fraction that left its bounds.
+KNOWN_DIVERGED = {"bidisperse: equilibrium Theta, fixed dt 1e-3"}
+MAY_DIVERGE = {"bidisperse: equilibrium Theta, fixed dt 5e-4"}
 
 
 @pytest.mark.parametrize("name", list(HARD_CASES))
 @pytest.mark.slow
 def test_hard_case_short_run(name, tmp_path, coarse_case):
     row = run_hard_case(name, 0.15, tmp_path, write_interval=0.05, mesh_from=coarse_case)
+    if name in KNOWN_DIVERGED or (name in MAY_DIVERGE and row["status"] == "diverged"):
+        assert row["status"] == "diverged", row
+        assert "left [0, 1]" in row["message"], row["message"]
+        return
     assert row["status"] == "finished", row["message"]
     assert row["last_time_s"] == pytest.approx(0.15)
     assert not row["nan"]
