@@ -51,11 +51,11 @@ def test_a_sheared_cells_fines_sink_through_the_large_at_the_closures_speed(tmp_
     through the large grains at the partition force's speed over the pair's
     drag, (phi_s - f_s) alpha rho g / K, to 2 % in the bed's middle half.
     With MULES's extremaCoeff 1 the two centroids part at the rate the
-    solids' fluxes carry them, to 2 %: with 2 alpha sub-cycles and 3 outer
-    correctors v1912 advanced the fractions 3 times per step until
-    scripts/patches/reactingMultiphaseSystem-alphaSubCycleOldTime.patch.
-    Under the scenes' extremaCoeff 0 MULES holds the parting back (about
-    0.77 of the fluxes' rate), never beyond it."""
+    solids' fluxes carry them, to 2 % (before
+    scripts/patches/reactingMultiphaseSystem-alphaSubCycleOldTime.patch,
+    3 times that rate under 2 alpha sub-cycles and 3 outer correctors).
+    Under the scenes' extremaCoeff 0 MULES holds the parting back, to at
+    least half the fluxes' rate and never beyond it."""
     free = _percolation_rows(tmp_path, "extrema1", "--extrema-coeff", "1")
     for r in free:
         assert r["w_interior_mm_s"] < 0
