@@ -581,7 +581,7 @@ def validate(scene: Scene) -> None:
                          f" reactingMultiphaseEulerFoam only, not {scene.solver}")
     _validate_segregation(scene)
     for key in ("solid_friction_coefficient", "solid_hindrance_coefficient",
-                "virtual_mass_coefficient"):
+                "virtual_mass_coefficient", "mules_extrema_coeff"):
         if getattr(scene, key) < 0:
             raise SceneError(f"parameter '{key}' must not be negative, got"
                              f" {getattr(scene, key)}")
@@ -607,9 +607,6 @@ def validate(scene: Scene) -> None:
     if not 0.0 < scene.alpha_initial < scene.alpha_max < 1.0:
         raise SceneError("parameters 'alpha_initial' < 'alpha_max' < 1 are required, got"
                          f" {scene.alpha_initial} and {scene.alpha_max}")
-    if scene.mules_extrema_coeff < 0.0:
-        raise SceneError(f"parameter 'mules_extrema_coeff' must be >= 0, got"
-                         f" {scene.mules_extrema_coeff}")
     if not 0.0 <= scene.alpha_min_friction < scene.alpha_max:
         raise SceneError(f"parameter 'alpha_min_friction' must lie in [0, alpha_max), got"
                          f" {scene.alpha_min_friction}")

@@ -54,17 +54,25 @@ import numpy as np
 from foamlib import FoamFieldFile, FoamFile
 
 from cases.generate import generate
-from cases.scene import load_scene
+from cases.scene import SceneError, load_scene
 from mesh.box_mesh import SIDE_PATCHES, box_block_mesh
 from postprocess.io import time_folders
 from postprocess.tables import require_positive, write_table
 
 SOLVER = "reactingMultiphaseEulerFoam"
-#: the step controls the command line may set: option -> scene parameter
-STEP_CONTROLS = {"max_co": "max_co", "max_delta_t": "max_delta_t",
-                 "alpha_subcycles": "n_alpha_subcycles",
-                 "outer_correctors": "n_outer_correctors",
-                 "extrema_coeff": "mules_extrema_coeff"}
+#: the step controls the command line may set, each as its scene parameter
+#: (``--max-co`` ...; default: the scene's, which validates them): type, help
+STEP_CONTROLS = {
+    "max_co": (float, "the solver's Courant number"),
+    "max_delta_t": (float, "the solver's largest step [s]"),
+    "n_alpha_subcycles": (int, "the alpha equation's sub-cycles"),
+    "n_outer_correctors": (int, "the PIMPLE outer correctors"),
+    "mules_extrema_coeff": (float, "MULES extremaCoeff of the alpha equations"),
+}
+#: the columns measured at each write of the percolation stage (NaN in the
+#: settled row when that stage fails)
+PER_WRITE = ("gap_mm", "rate_mm_s", "flux_rate_mm_s", "predicted_mm_s", "w_interior_mm_s",
+             "w_predicted_mm_s")
 
 
 def column_case(folder: Path, overrides: dict, cells: int, height: float,
@@ -183,32 +191,28 @@ def main(argv: list[str] | None = None) -> int:
                         help="a shear cell: the lid's speed along x [m/s]")
     parser.add_argument("--fines-on-top", action="store_true",
                         help="settle from the fines above the large grains")
-    parser.add_argument("--max-co", type=float, default=None,
-                        help="the solver's Courant number (default: the scene's)")
-    parser.add_argument("--max-delta-t", type=float, default=None,
-                        help="the solver's largest step [s] (default: the scene's)")
-    parser.add_argument("--alpha-subcycles", type=int, default=None,
-                        help="the alpha equation's sub-cycles (default: the scene's)")
-    parser.add_argument("--outer-correctors", type=int, default=None,
-                        help="the PIMPLE outer correctors (default: the scene's)")
-    parser.add_argument("--extrema-coeff", type=float, default=None,
-                        help="MULES extremaCoeff of the alpha equations (default: the scene's)")
+    for name, (kind, text) in STEP_CONTROLS.items():
+        parser.add_argument(f"--{name.replace('_', '-')}", type=kind, default=None,
+                            help=f"{text} (default: the scene's)")
     parser.add_argument("--workdir", type=Path, default=Path("run/percolation_column"))
     parser.add_argument("-o", "--output", type=Path, default=Path("docs/results/percolation_column.csv"))
     args = parser.parse_args(argv)
     require_positive(parser, args, "cells", "height", "bed", "alpha", "settle", "sim_time",
                      "cd", "shear_rate_floor", "max_nut")
-    for name in ("lid_speed", "max_co", "max_delta_t", "alpha_subcycles", "outer_correctors"):
-        if getattr(args, name) is not None:
-            require_positive(parser, args, name)
+    if args.lid_speed is not None:
+        require_positive(parser, args, "lid_speed")
     if args.lid_speed is not None and args.angle:
         parser.error("parameter '--lid-speed' makes a shear cell: give it no '--angle'")
     lid = args.lid_speed is not None
     closures = {"solid_drag_cd": args.cd, "solid_drag_shear_rate_floor": args.shear_rate_floor,
                 "max_nut": args.max_nut, "segregation_shear_rate": 0.0,
                 "closure_diagnostics": True,
-                **{key: getattr(args, name) for name, key in STEP_CONTROLS.items()
+                **{name: getattr(args, name) for name in STEP_CONTROLS
                    if getattr(args, name) is not None}}
+    try:
+        load_scene("size", **closures)
+    except SceneError as bad:
+        parser.error(str(bad))
     # 1. settle, no force; a layered bed keeps the segregation model's
     # mixture-pressure term (f = phi: no partition force), without which the
     # solver's own composition diffusion mixes the layers within 0.5 s
@@ -241,9 +245,8 @@ def main(argv: list[str] | None = None) -> int:
           f" the bed's weight per floor area {weight:.1f} Pa (ratio {floor / weight:.2f});"
           f" total solids {solids[0]:.3f} at the floor, {solids[-1]:.3f} under the lid;"
           f" the solids' largest speed along the floor {speed:.2f} m/s")
-    settled_row = {"time_s": float(settled.name), "gap_mm": np.nan, "rate_mm_s": np.nan,
-                   "flux_rate_mm_s": np.nan, "predicted_mm_s": np.nan,
-                   "w_interior_mm_s": np.nan, "w_predicted_mm_s": np.nan, "floor_pressure_pa": floor, "weight_pa": weight,
+    settled_row = {"time_s": float(settled.name), **dict.fromkeys(PER_WRITE, np.nan),
+                   "floor_pressure_pa": floor, "weight_pa": weight,
                    "max_nut": args.max_nut, "angle_deg": args.angle,
                    "lid_speed_m_s": args.lid_speed if lid else 0.0,
                    "solids_floor": solids[0], "solids_lid": solids[-1], "max_speed_m_s": speed}

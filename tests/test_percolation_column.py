@@ -56,7 +56,7 @@ def test_a_sheared_cells_fines_sink_through_the_large_at_the_closures_speed(tmp_
     3 times that rate under 2 alpha sub-cycles and 3 outer correctors).
     Under the scenes' extremaCoeff 0 MULES holds the parting back, to at
     least half the fluxes' rate and never beyond it."""
-    free = _percolation_rows(tmp_path, "extrema1", "--extrema-coeff", "1")
+    free = _percolation_rows(tmp_path, "extrema1", "--mules-extrema-coeff", "1")
     for r in free:
         assert r["w_interior_mm_s"] < 0
         assert r["w_interior_mm_s"] == pytest.approx(r["w_predicted_mm_s"], rel=0.02)

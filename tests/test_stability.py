@@ -34,8 +34,9 @@ MAY_DIVERGE = {"bidisperse: equilibrium Theta, fixed dt 5e-4"}
 @pytest.mark.slow
 def test_hard_case_short_run(name, tmp_path, coarse_case):
     row = run_hard_case(name, 0.15, tmp_path, write_interval=0.05, mesh_from=coarse_case)
-    if name in KNOWN_DIVERGED or (name in MAY_DIVERGE and row["status"] == "diverged"):
+    if name in KNOWN_DIVERGED:
         assert row["status"] == "diverged", row
+    if row["status"] == "diverged" and name in KNOWN_DIVERGED | MAY_DIVERGE:
         assert "left [0, 1]" in row["message"], row["message"]
         return
     assert row["status"] == "finished", row["message"]
