@@ -10,7 +10,7 @@ it then measures, from the written times:
   value at the first written time after one avalanche (``--early`` s), its
   last-revolution mean, and its exponential fit (seed 004's form, tau in
   revolutions, R^2), on the written series and on its centred mean over
-  0.1 revolution (``SMOOTH_REV``);
+  ``SMOOTH_REV`` revolution (recorded with the row);
 - the Lacey index over the last revolution (``postprocess.mixing``);
 - the passive bed's flux balance and its rotation next to the wall
   (``postprocess.flux``);
@@ -54,8 +54,10 @@ from postprocess.tables import markdown_table, read_table
 
 SCENE = "size"
 #: the span of the centred mean that the second tau fit smooths the index over
-#: [revolutions]: the flowing layer's write-to-write scatter, not the relaxation
-SMOOTH_REV = 0.1
+#: [revolutions]: about one period of the flowing layer's swings of the index
+#: (0.17-0.27 revolution in the size scene, ``scripts/tau_spans.py``), short
+#: of the relaxation itself; rows made at 0.1 say so in their span column
+SMOOTH_REV = 0.2
 #: each variant's last c-map (postprocess.core.core_map)
 FIGURES = Path("docs/results/segregation")
 #: the size scene's solid-solid closures before the dense-regime ones
@@ -237,7 +239,7 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
                                                  for r, k in zip(rows, last) if k])),
            "tau_rev": fit.tau if fit.fitted else math.nan, "tau_r2": fit.r2,
            "tau_smoothed_rev": smooth.tau if smooth.fitted else math.nan,
-           "tau_smoothed_r2": smooth.r2,
+           "tau_smoothed_r2": smooth.r2, "tau_smoothed_span_rev": SMOOTH_REV,
            "lacey_last_rev": lacey,
            "flux_up_ratio": flux.get("up_ratio", math.nan),
            "flux_down_over_up": flux.get("down_ratio", math.nan),
@@ -262,7 +264,8 @@ COLUMNS = {"variant": ("variant", "s"), "cells": ("cells", "d"),
            "revolutions": ("revolutions", ".2f"), "ri_at_4s": ("RI at 4 s", "+.3f"),
            "ri_first_rev": ("RI rev 1", "+.3f"), "ri_last_rev": ("RI last rev", "+.3f"), "c_inner_last_rev": ("c inner", ".3f"),
            "c_outer_last_rev": ("c outer", ".3f"), "tau_rev": ("tau [rev]", ".2f"),
-           "tau_r2": ("R^2", ".2f"), "tau_smoothed_rev": ("tau, 0.1-rev mean [rev]", ".2f"),
+           "tau_r2": ("R^2", ".2f"), "tau_smoothed_rev": ("tau, centred mean [rev]", ".2f"),
+           "tau_smoothed_span_rev": ("its span [rev]", ".1f"),
            "tau_smoothed_r2": ("its R^2", ".2f"), "lacey_last_rev": ("Lacey last rev", ".3f"),
            "wall_rotation": ("wall rotation", ".3f"), "flux_up_ratio": ("flux up / ideal", ".3f"),
            "flux_down_over_up": ("flux down / up", ".3f"), "max_solids": ("max solids", ".3f"),

@@ -426,6 +426,19 @@ def test_three_phase_drum_half_revolution(tmp_path, coarse_case):
     for n in ("small", "large"):
         theta = np.asarray(FoamFieldFile(case / "15" / f"Theta.{n}").internal_field, dtype=float)
         assert np.all(np.isfinite(theta)) and theta.max() < 1.0
+    # Inside every step, every outer corrector included, no fraction leaves
+    # [0, 1] before the solver's clip (the clip to 0 would add mass), and the
+    # monitored solids volume holds to the acceptance's 1e-8: with 3 outer
+    # correctors both failed until every corrector restarted the fractions
+    # from the old time (scripts/patches/*alphaOuterCorrectorRestart.patch).
+    from postprocess.logscan import case_bounds
+    from postprocess.monitors import solids_volume_drift
+
+    summaries, out = case_bounds(case, tol=1e-12)
+    assert summaries["alpha.small"].steps > 100
+    assert not out, f"fractions out of [0, 1] inside steps: {out[:3]}"
+    for field, drift in solids_volume_drift(case).items():
+        assert drift < 1e-8, f"{field} drifted by {drift:.1e}"
 
 
 # --------------------------------------------------------------- consistency
