@@ -57,6 +57,9 @@ def parser() -> argparse.ArgumentParser:
     pk.add_argument("case", type=Path)
     pk.add_argument("-o", "--output", type=Path,
                     help="the archive (default docs/results/<case name>/restart.tar.xz)")
+    pk.add_argument("--thinned-from", type=float, metavar="T",
+                    help="also keep the written times from T [s] on, thinned to their"
+                         " solids fractions (what a mean over a window needs)")
     rs = sub.add_parser("restore", help="unpack a restart archive into a case folder")
     rs.add_argument("archive", type=Path)
     rs.add_argument("case", type=Path)
@@ -154,7 +157,8 @@ def _pack_or_restore(args: argparse.Namespace) -> int:
     try:
         if args.command == "pack":
             out = pack(args.case, args.output or ROOT / "docs" / "results"
-                       / Path(args.case).resolve().name / "restart.tar.xz")
+                       / Path(args.case).resolve().name / "restart.tar.xz",
+                       thinned_from=args.thinned_from)
             print(f"{out}: {out.stat().st_size / 1e6:.1f} MB")
         else:
             t = restore(args.archive, args.case)

@@ -79,7 +79,7 @@ def phase_fields(case: DrumCase, time: float | list[float]) -> dict[str, np.ndar
     return out
 
 
-def compare(a: DrumCase, b: DrumCase, time_a: float, time_b: float,
+def compare(a: DrumCase, b: DrumCase, time_a: float | list[float], time_b: float | list[float],
             n_raster: int = 200) -> list[Difference]:
     """L1 and L2 of every shared field (see the module docstring)."""
     return compare_fields(a, b, phase_fields(a, time_a), phase_fields(b, time_b), n_raster)

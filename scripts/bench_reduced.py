@@ -11,9 +11,12 @@ L1 over the bed on a common raster), the radial index about the bed's
 centroid (:func:`postprocess.core.radial_index`) and the Lacey index
 (:mod:`postprocess.indices`, 10 mm windows). Where a full multi-fluid run's
 fields are archived (``docs/results/<scene>/restart.tar.xz``: its newest
-time, a snapshot) the same measures of that snapshot are the reference,
-and a second reduced case takes its kinematics from that run
-(``reduced_kinematics = "case"``). Where only the full run's indices are
+time whole, and with ``drum-case pack --thinned-from`` the solids
+fractions of the times before it) the same measures, averaged over the
+written times of its last revolution (:func:`reference_times`; the newest
+time alone where the archive holds no other), are the reference, and a
+second reduced case takes its kinematics from that run
+(``reduced_kinematics = "case"``). The DEM references are averaged the same way. Where only the full run's indices are
 archived (``docs/results/<scene>/indices.csv``), its Lacey index and radial
 segregation over its last revolution are the reference. Then a grid study
 (``reduced_cells_across_layer``) of fill15, and the segregation sweep at
@@ -71,20 +74,42 @@ COLUMNS = ("scene", "level", "kinematics", "angle_deg", "cells_across_layer", "b
            "radial_segregation_reference", "radial_segregation_error")
 
 
-def measures(case: DrumCase, time_: float) -> dict[str, float]:
-    """Lacey (10 mm windows), radial index about the centroid, radial segregation at a time."""
+def measures(case: DrumCase, times: float | list[float]) -> dict[str, float]:
+    """Lacey (10 mm windows), radial index about the centroid, radial segregation.
+
+    At one written time, or the mean of each over a list of times.
+    """
     from postprocess.segregation import radial_segregation
 
     a, b = small_and_large(case)
-    aa, ab = case.field(f"alpha.{a['name']}", time_), case.field(f"alpha.{b['name']}", time_)
     mesh = case.mesh
     windows = WindowMap.build(mesh.polygons, WINDOW)
-    lacey = mixing_indices(bed_samples(aa, ab, mesh.areas, mesh.depth, a["diameter"],
-                                       b["diameter"], windows)).lacey
-    centre = bed_centroid(aa, ab, mesh.centres, mesh.areas)
-    return {"lacey": lacey,
-            "radial_index": radial_index(aa, ab, mesh.centres, mesh.areas, centre).radial_index,
-            "radial_segregation": radial_segregation(aa, ab, mesh.centres, mesh.areas, 0.3)}
+    rows = []
+    for t in times if isinstance(times, list) else [times]:
+        aa, ab = case.field(f"alpha.{a['name']}", t), case.field(f"alpha.{b['name']}", t)
+        lacey = mixing_indices(bed_samples(aa, ab, mesh.areas, mesh.depth, a["diameter"],
+                                           b["diameter"], windows)).lacey
+        centre = bed_centroid(aa, ab, mesh.centres, mesh.areas)
+        rows.append({"lacey": lacey,
+                     "radial_index": radial_index(aa, ab, mesh.centres, mesh.areas,
+                                                  centre).radial_index,
+                     "radial_segregation": radial_segregation(aa, ab, mesh.centres,
+                                                              mesh.areas, 0.3)})
+    return {k: float(np.mean([r[k] for r in rows])) for k in rows[0]}
+
+
+def reference_times(case: DrumCase) -> list[float]:
+    """The written times of a reference's last revolution that hold its solids fractions."""
+    from postprocess.core import window_times
+
+    return window_times(case, 1.0, need=tuple(f"alpha.{p}" for p in case.solid_phases))
+
+
+def over(times: list[float]) -> str:
+    """How a reference's measures were taken: a snapshot, or a mean over its times."""
+    if len(times) == 1:
+        return f"snapshot t = {times[0]:g} s"
+    return f"mean over t = {times[0]:g}-{times[-1]:g} s ({len(times)} times)"
 
 
 #: the full runs under the bidisperse default: scene -> its variant of
@@ -119,9 +144,10 @@ def full_reference(scene: str, workdir: Path, which: str = "study"
         if not (case_dir / "scene.json").exists():
             restore(default_archive(scene), case_dir)
         case = DrumCase(case_dir)
-        t = case.times()[-1]
-        return case, measures(case, t), (f"full run under the default"
-                                         f" ({case_folder(Path(), DEFAULT_RUNS[scene]).name}), snapshot t = {t:g} s")
+        times = reference_times(case)
+        return case, measures(case, times), (f"full run under the default"
+                                             f" ({case_folder(Path(), DEFAULT_RUNS[scene]).name}),"
+                                             f" {over(times)}")
     folder = RESULTS / scene
     archive = folder / "restart.tar.xz"
     if archive.exists():
@@ -129,8 +155,8 @@ def full_reference(scene: str, workdir: Path, which: str = "study"
         if not (case_dir / "scene.json").exists():
             restore(archive, case_dir)
         case = DrumCase(case_dir)
-        t = case.times()[-1]
-        return case, measures(case, t), f"full run snapshot t = {t:g} s"
+        times = reference_times(case)
+        return case, measures(case, times), f"full run {over(times)}"
     summary = json.loads((folder / "summary.json").read_text())
     start = summary["window_revolutions"][0] * 60.0 / 2.0
     means = window_means(folder / "indices.csv", start, interval=0)
@@ -174,7 +200,7 @@ def run_one(name: str, scene_name: str, overrides: dict, workdir: Path,
     own = measures(case, t)
     l1 = math.nan
     if full is not None:
-        l1 = next(d.l1 for d in compare(case, full, t, full.times()[-1]) if d.field == "x")
+        l1 = next(d.l1 for d in compare(case, full, t, reference_times(full)) if d.field == "x")
     from reduced.case import build
 
     model = build(scene)
@@ -207,17 +233,18 @@ DEM_REFERENCES = {"scaled_size": ROOT / "cases" / "scaled_size_dem",
 
 
 def dem_rows(workdir: Path, log) -> list[dict]:
-    """The reduced level against the DEM runs of the scaled scenes, at their newest time."""
+    """The reduced level against the DEM runs of the scaled scenes, over their last revolution."""
     rows = []
     for scene, folder in DEM_REFERENCES.items():
         if not (folder / "scene.json").exists():
             print(f"{scene}: no DEM case at {folder}; skipped")
             continue
         dem = DrumCase(folder)
-        t = dem.times()[-1]
-        ref = measures(dem, t)
+        times = reference_times(dem)
+        t = times[-1]
+        ref = measures(dem, times)
         status = json.loads((folder / "postProcessing" / "run_status.json").read_text())
-        text = f"DEM snapshot t = {t:g} s ({t / dem.period:.2f} rev)"
+        text = f"DEM {over(times)} (to {t / dem.period:.2f} rev)"
         rows.append({"scene": scene, "level": "DEM", "kinematics": "LAMMPS",
                      "wall_s": status.get("wall_seconds_total"), "revolutions": t / dem.period,
                      "reference": text, "l1_c": 0.0,

@@ -7,6 +7,7 @@ import json
 import subprocess
 import tarfile
 
+import numpy as np
 import pytest
 
 from conftest import requires_openfoam
@@ -91,6 +92,21 @@ def test_a_pack_with_thinned_times_keeps_a_window_s_maps_and_resumes(tmp_path):
     # the thinned time keeps the bed measures taken while it was whole
     again = {round(r.time, 6): r.active_layer_mm for r in report(elsewhere, maps=False)}
     assert again[0.2] == pytest.approx(layers[0.2], abs=0.01, nan_ok=True)   # as in bed.csv
+    # the reduced bench's reference: the measures averaged over those times
+    from bench_reduced import measures, reference_times
+
+    times = reference_times(case)
+    assert times == pytest.approx([0.0, 0.2, 0.3])
+    mean = measures(case, times)
+    each = [measures(case, t) for t in times]
+    assert mean["lacey"] == pytest.approx(np.mean([m["lacey"] for m in each]))
+    # the command line packs the same
+    from cases.cli import main
+
+    cli_archive = tmp_path / "cli.tar.xz"
+    assert main(["pack", str(first), "-o", str(cli_archive), "--thinned-from", "0.15"]) == 0
+    with tarfile.open(cli_archive) as tar:
+        assert set(tar.getnames()) == names
     assert run_case(elsewhere, end_time=0.4) == 0
     assert DrumCase(elsewhere).times()[-1] == pytest.approx(0.4)
 
