@@ -54,6 +54,11 @@ def scene_values(scene: Scene) -> dict[str, str]:
         default_solid_values="\n".join(
             f"    volScalarFieldValue alpha.{p.name} 0" for p in solids),
         bed_regions=bed_regions(scene),
+        outer_residual_control=(
+            "residualControl\n    {\n        p_rgh\n        {\n"
+            f"            tolerance {_foam(scene.outer_residual_tolerance)};\n"
+            "            relTol 0;\n        }\n    }"
+            if scene.outer_residual_tolerance > 0 else "// no residualControl: every outer corrector runs"),
         indices_step=("# mixing and segregation indices of every written time\ndrum-post indices ."
                       if len(solids) == 2 else "# (one solid: no mixing indices)"),
     )

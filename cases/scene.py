@@ -223,6 +223,11 @@ class Scene:
     write_interval: float = 1.0
     write_format: str = "binary"
     n_outer_correctors: int = 3
+    #: PIMPLE residualControl on p_rgh (v1912's pimpleControl): above 0, an
+    #: outer corrector whose p_rgh solve starts below this initial residual
+    #: makes the next one the step's last; the last is never checked, so with
+    #: 3 correctors a step runs 2 or 3. 0: every step runs all
+    outer_residual_tolerance: float = 0.0
     n_correctors: int = 1
     n_alpha_subcycles: int = 2
     #: MULES extremaCoeff of the alpha equations: 0 keeps each cell's phase
@@ -581,7 +586,7 @@ def validate(scene: Scene) -> None:
                          f" reactingMultiphaseEulerFoam only, not {scene.solver}")
     _validate_segregation(scene)
     for key in ("solid_friction_coefficient", "solid_hindrance_coefficient",
-                "virtual_mass_coefficient", "mules_extrema_coeff"):
+                "virtual_mass_coefficient", "mules_extrema_coeff", "outer_residual_tolerance"):
         if getattr(scene, key) < 0:
             raise SceneError(f"parameter '{key}' must not be negative, got"
                              f" {getattr(scene, key)}")

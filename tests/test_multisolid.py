@@ -396,6 +396,29 @@ def test_three_phase_bed_settles_without_overpacking(tmp_path):
     assert total_t.max() > 0.52
 
 
+def test_outer_residual_control_ends_the_outer_loop_once_p_rgh_has_converged(tmp_path):
+    """outer_residual_tolerance: a step whose p_rgh starts converged runs 2 outer correctors, not 3."""
+    import re
+
+    counts = {}
+    # v1912's pimpleControl checks before each outer corrector but the last:
+    # the previous corrector's p_rgh initial residual below the tolerance makes
+    # this one the last. 10: every residual is below it (the first corrector's
+    # reaches 1 in this box, so at 1 every other step ran 3)
+    for tol in (0.0, 10.0):
+        case = box_case(tmp_path, f"tol{tol:g}", nx=4, ny=8, length=0.02, height=0.04,
+                        end_time=2e-3, delta_t=1e-4, adjust_time_step=False,
+                        write_interval=2e-3, outer_residual_tolerance=tol)
+        run(["reactingMultiphaseEulerFoam"], case, "reactingMultiphaseEulerFoam")
+        log = (case / "log.reactingMultiphaseEulerFoam").read_text()
+        steps = len(re.findall(r"^Time = ", log, re.M))
+        counts[tol] = (steps, len(re.findall(r"^PIMPLE: iteration \d+", log, re.M)),
+                       len(re.findall(r"^PIMPLE: converged in 2 iterations", log, re.M)))
+    assert counts[0.0][0] == counts[10.0][0] == 20
+    assert counts[0.0][1:] == (60, 0)          # 3 outer correctors every step
+    assert counts[10.0][1:] == (40, 20)        # 2, and the loop says why
+
+
 def _coarse_drum(tmp: Path, name: str, coarse_case: Path, scene_name: str, **overrides) -> Path:
     """A scene on the coarse drum, reusing the test run's coarse mesh."""
     import shutil
