@@ -156,8 +156,11 @@ def restore(archive: Path, case: Path) -> float:
     return times[-1] if times else 0.0
 
 
-def scene_changes(archive: Path, scene) -> list[str]:
-    """The parameters in which ``scene`` differs from the scene ``archive`` was packed from."""
+def scene_changes(archive: Path, scene, ignore: tuple[str, ...] = ()) -> list[str]:
+    """The parameters in which ``scene`` differs from the scene ``archive`` was packed from.
+
+    ``ignore``: parameters that may differ (``end_time``, for a run to be extended).
+    """
     import tempfile
 
     from cases.generate import generate
@@ -169,16 +172,17 @@ def scene_changes(archive: Path, scene) -> list[str]:
         if member is None:
             raise RestartError(f"{archive} holds no scene.json")
         then = json.load(member)
-    return sorted(k for k in {*now, *then} if now.get(k) != then.get(k))
+    return sorted(k for k in {*now, *then} if now.get(k) != then.get(k) and k not in ignore)
 
 
-def restore_scene(archive: Path, case: Path, scene) -> float:
+def restore_scene(archive: Path, case: Path, scene, ignore: tuple[str, ...] = ()) -> float:
     """Restore ``archive`` into ``case`` if it was packed from ``scene``; the resume time.
 
     Resuming a run under changed parameters would mix two scenes: an
-    archive of another scene is refused, naming the changed parameters.
+    archive of another scene is refused, naming the changed parameters
+    (those in ``ignore`` aside).
     """
-    changed = scene_changes(archive, scene)
+    changed = scene_changes(archive, scene, ignore)
     if changed:
         raise RestartError(f"{archive} was packed from another {scene.name!r}: parameter"
                            f"{'s' if len(changed) > 1 else ''} {', '.join(map(repr, changed))}"

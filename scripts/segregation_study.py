@@ -21,6 +21,14 @@ it then measures, from the written times:
   (``postprocess.slip``);
 - the wall time per revolution.
 
+Each variant run is packed (``--no-archive``: not) into
+``docs/results/segregation/<case>.tar.xz`` (:mod:`cases.restart`: its
+newest time whole, its last revolution's solids fractions, its reports),
+and a variant whose case is not on disk but whose archive is (another
+checkout, a later day) is restored from it first: a finished run is then
+measured again without running, a stopped one resumes, one asked for more
+revolutions runs on.
+
 Variants: the former default (the hindrance lock, no segregation force),
 the lock off, the dense-regime drag without a segregation force, the dense
 closures (drag + stress partition + remixing), its drag coefficient c_d at
@@ -30,7 +38,7 @@ Usage::
 
     python scripts/segregation_study.py [--revolutions 2] [--cells 1400]
         [--only NAME ...] [--workdir run/segregation_study]
-        [-o docs/results/segregation_study.csv]
+        [-o docs/results/segregation_study.csv] [--no-archive]
     python scripts/segregation_study.py --markdown
     python scripts/segregation_study.py --measure-only [--only NAME ...]
 """
@@ -41,15 +49,16 @@ import argparse
 import dataclasses
 import json
 import math
+import shutil
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from cases.run import run_case
+from cases.run import run_case, written_times
 from cases.scene import load_scene
 from cases.study import Study, add_arguments
-from postprocess.io import DrumCase, run_status
+from postprocess.io import CaseError, DrumCase, run_status
 from postprocess.tables import markdown_table, read_table
 
 SCENE = "size"
@@ -201,6 +210,50 @@ def variant_scene(name: str, cells: int, revolutions: float):
     return dataclasses.replace(scene, end_time=revolutions * scene.period)
 
 
+def archive_of(case: Path) -> Path:
+    """Where a variant's case is packed: beside its figure."""
+    return FIGURES / f"{case.name}.tar.xz"
+
+
+def restore_archived(name: str, case: Path, scene) -> None:
+    """A case not on disk whose archive is: restored, to resume or to be measured again.
+
+    An archive of the variant under other parameters (its end time aside) is
+    not restored: the case starts over.
+    """
+    from cases.restart import RestartError, restore_scene
+
+    packed = archive_of(case)
+    if (case / "scene.json").exists() or not packed.exists():
+        return
+    try:
+        t = restore_scene(packed, case, scene, ignore=("end_time",))
+        print(f"{name}: restored from {packed}, resumes from t = {t:g} s", flush=True)
+    except RestartError as err:
+        print(f"{name}: starts over: {err}", flush=True)
+        shutil.rmtree(case, ignore_errors=True)
+
+
+def archive(name: str, case: Path) -> None:
+    """Pack a finished or stopped variant, with its last revolution's solids fractions.
+
+    Another checkout then measures it, draws its map, resumes it or feeds
+    the reduced level's bench with a mean over that revolution.
+    """
+    from cases.restart import RestartError, carry_over
+
+    times = written_times(case)
+    if not times:
+        return
+    try:
+        said = carry_over(case, archive_of(case),
+                          thinned_from=max(0.0, times[-1] - DrumCase(case).period))
+    except RestartError as err:
+        said = f"{name}: not packed: {err}"
+    if said:
+        print(said, flush=True)
+
+
 def measure_variant(name: str, case: Path, early: float) -> dict:
     """The measures of the module docstring, for one finished (or stopped) case."""
     from postprocess.core import core_map, core_report, read_core
@@ -224,7 +277,11 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
     first = int(np.argmax(t >= early - 1e-9)) if np.any(t >= early - 1e-9) else -1
     mixing_report(c)
     lacey = window_means(case, t[-1] - period)["lacey"]
-    flux = flux_report(c)
+    try:
+        flux = flux_report(c)
+    except CaseError as err:    # a bed that has not rolled yet: no passive bed
+        print(f"{name}: no flux balance: {err}", flush=True)
+        flux = {}
     beds = report(c, maps=False)
     m0 = beds[0].masses
     row = {"variant": name, "overrides": json.dumps(VARIANTS[name][0]),
@@ -249,11 +306,14 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
                               if status.get("sim_seconds_total") else math.nan)}
     for p in c.solid_phases:
         row[f"mass_drift_{p}"] = max(abs(b.masses[p] / m0[p] - 1) for b in beds)
-    slip = slip_report(c)
-    row.update(slip_layer_normal_mm_s=1e3 * slip.layer_normal,
-               slip_layer_along_mm_s=1e3 * slip.layer_along,
-               slip_passive_normal_mm_s=1e3 * slip.passive_normal,
-               slip_passive_along_mm_s=1e3 * slip.passive_along)
+    try:
+        slip = slip_report(c)
+        row.update(slip_layer_normal_mm_s=1e3 * slip.layer_normal,
+                   slip_layer_along_mm_s=1e3 * slip.layer_along,
+                   slip_passive_normal_mm_s=1e3 * slip.passive_normal,
+                   slip_passive_along_mm_s=1e3 * slip.passive_along)
+    except CaseError as err:
+        print(f"{name}: no slip measures: {err}", flush=True)
     row["centre"] = summary.get("centre", "")
     FIGURES.mkdir(parents=True, exist_ok=True)
     core_map(c, path=FIGURES / f"{case.name}.png")
@@ -304,6 +364,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="run nothing: print the table of --output as markdown")
     parser.add_argument("--measure-only", action="store_true",
                         help="run nothing: measure the kept cases of --workdir again")
+    parser.add_argument("--no-archive", action="store_true",
+                        help="do not pack the cases run into docs/results/segregation/")
     args = parser.parse_args(argv)
     if args.markdown:
         print(markdown(args.output, args.only))
@@ -316,10 +378,14 @@ def main(argv: list[str] | None = None) -> int:
             case = STUDY.case(workdir, name)
             return (measure_variant(name, case, args.early) if case.is_dir() else None), case
         scene = variant_scene(name, args.cells, args.revolutions)
+        case = STUDY.case(workdir, name)
+        restore_archived(name, case, scene)
         case = STUDY.prepare(scene, workdir, name, mesh_from)
         if run_case(case, end_time=scene.end_time, progress_every=300, out=sys.stdout):
             failed.append(name)
             print(f"{name}: the run failed (see {case})", file=sys.stderr, flush=True)
+        if not args.no_archive:
+            archive(name, case)
         return measure_variant(name, case, args.early), case
 
     with STUDY.workdir(args.workdir) as workdir:

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 import segregation_study as study
+from conftest import requires_openfoam
 
 ROOT = Path(__file__).resolve().parent.parent
 TABLE = ROOT / "docs" / "results" / "segregation_study.csv"
@@ -41,3 +42,25 @@ def test_the_markdown_has_a_row_per_measured_variant():
     assert lines[0].startswith("| variant |") and "RI rev 1" in lines[0]
     names = [line.split("|")[1].strip() for line in lines[2:]]
     assert "dense closures" in names and all(n in study.VARIANTS for n in names)
+
+
+@pytest.mark.slow
+@pytest.mark.openfoam
+@requires_openfoam
+def test_a_variant_is_packed_and_another_checkout_runs_it_on(tmp_path, monkeypatch, capsys):
+    """The archive of a run (docs/results/segregation/) restores into an empty work folder."""
+    monkeypatch.setattr(study, "FIGURES", tmp_path / "figures")
+    table = tmp_path / "table.csv"
+    common = ["--only", "default closures", "--cells", "700", "-o", str(table)]
+    here, there = tmp_path / "here", tmp_path / "there"
+    assert study.main([*common, "--revolutions", "0.005", "--workdir", str(here)]) == 0
+    packed = tmp_path / "figures" / "default_closures.tar.xz"
+    assert packed.exists()
+    # elsewhere, asked for twice the revolutions: restored, then run on
+    assert study.main([*common, "--revolutions", "0.01", "--workdir", str(there)]) == 0
+    assert "default closures: restored from" in capsys.readouterr().out
+    times = sorted(float(p.name) for p in (there / "default_closures").iterdir()
+                   if p.name.replace(".", "").isdigit())
+    assert times == pytest.approx([0.0, 0.15, 0.3])     # the archived time, then on
+    row = next(r for r in study.read_table(table) if r["variant"] == "default closures")
+    assert float(row["revolutions"]) == pytest.approx(0.01)
