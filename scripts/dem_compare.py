@@ -76,7 +76,7 @@ from postprocess.indices import WINDOW, MixingError, WindowMap, bed_samples, mix
 from postprocess.io import CaseError, DrumCase, on_write_grid, run_status  # noqa: E402
 from postprocess.mixing import small_and_large  # noqa: E402
 from postprocess.report import measure  # noqa: E402
-from postprocess.tables import markdown_table, write_table  # noqa: E402
+from postprocess.tables import markdown_table, read_table, write_table  # noqa: E402
 from postprocess.timeseries import steady_state_time  # noqa: E402
 
 SCENES = ("scaled_size", "scaled_density")
@@ -531,7 +531,13 @@ def main(argv: list[str] | None = None) -> int:
         models += reduced
     models += [parse_model(text) for text in args.model]
     rows, pairs = compare_all(models, dem_cases)
-    write_table(args.output, rows, columns=COLUMNS)
+    # a scene without its DEM case on disk (a fresh checkout) keeps its rows
+    kept = [r for r in (read_table(args.output) if args.output.exists() else [])
+            if r["scene"] not in pairs]
+    if kept:
+        print(f"kept from {_rel(args.output)}: the rows of"
+              f" {', '.join(sorted({r['scene'] for r in kept}))} (no DEM case on disk)")
+    write_table(args.output, kept + rows, columns=COLUMNS)
     if pairs:
         figure(args.output.with_suffix(".png"), pairs)
     shown = ("scene", "level", "label", "status", "revolutions", "window_rev", "wall_s_per_rev",

@@ -132,3 +132,16 @@ def test_a_model_argument_names_its_scene_from_its_folder(tmp_path):
         parse_model("no-equals-sign")
     with pytest.raises(ValueError, match="not one of"):
         parse_model(f"x={tmp_path / 'fill15'}")
+
+
+def test_a_checkout_without_the_dem_cases_keeps_the_table(tmp_path):
+    """No DEM case on disk: every scene's rows stay as they were measured."""
+    from dem_compare import RESULTS, main
+    from postprocess.tables import read_table
+
+    table = tmp_path / "dem_compare.csv"
+    shutil.copy(RESULTS / "dem_compare.csv", table)
+    before = read_table(table)
+    assert main(["--no-reduced", "--dem-root", str(tmp_path / "none"), "-o", str(table),
+                 "--workdir", str(tmp_path / "work")]) == 0
+    assert read_table(table) == before and len(before) > 4
