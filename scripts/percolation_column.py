@@ -62,12 +62,22 @@ from postprocess.tables import require_positive, write_table
 SOLVER = "reactingMultiphaseEulerFoam"
 #: the step controls the command line may set, each as its scene parameter
 #: (``--max-co`` ...; default: the scene's, which validates them): type, help
+def _flag(text: str) -> bool:
+    """``true``/``false`` (or yes/no, 1/0) from the command line."""
+    value = {"true": True, "yes": True, "1": True, "false": False, "no": False, "0": False}.get(
+        text.strip().lower())
+    if value is None:
+        raise argparse.ArgumentTypeError(f"expected true or false, got {text!r}")
+    return value
+
+
 STEP_CONTROLS = {
     "max_co": (float, "the solver's Courant number"),
     "max_delta_t": (float, "the solver's largest step [s]"),
     "n_alpha_subcycles": (int, "the alpha equation's sub-cycles"),
     "n_outer_correctors": (int, "the PIMPLE outer correctors"),
     "mules_extrema_coeff": (float, "MULES extremaCoeff of the alpha equations"),
+    "partial_elimination": (_flag, "the drag's implicit elimination between the phases (true/false)"),
 }
 #: the columns measured at each write of the percolation stage (NaN in the
 #: settled row when that stage fails)

@@ -158,6 +158,10 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "default closures, 21824 cells": ({}, 22000),
     # one PIMPLE outer corrector instead of 3 (issue 25's outer-loop lever)
     "default closures, 5456 cells, 1 outer corrector": ({"n_outer_correctors": 1}, 5500),
+    # the same with the drag's implicit elimination between the phases: with
+    # one corrector the explicit part of a large solid-solid drag is not iterated
+    "default closures, 5456 cells, 1 outer corrector, partial elimination": (
+        {"n_outer_correctors": 1, "partial_elimination": True}, 5500),
     "scaled drum, default closures, kappa 0.5": ({"segregation_kappa": 0.5}, 2000),
     "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
     # the scaled drum with the mu(I) of its DEM grains (scripts/dem_rheology.py)
