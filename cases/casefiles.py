@@ -94,14 +94,18 @@ def scene_record(scene: Scene) -> dict[str, Any]:
     return record
 
 
+def scene_from_record(record: dict[str, Any]) -> Scene:
+    """The scene of a ``scene.json`` record (a case's, or an archive's)."""
+    record = {k: v for k, v in record.items() if k != "derived"}
+    # a record written before a field existed ran with that field's default
+    # of the time, not today's
+    record = {**_DEFAULTS_BEFORE_2026_12_17, **record}
+    return from_mapping(record.pop("name"), record)
+
+
 def read_scene(case: Path) -> Scene:
     """The scene a case was generated from (its ``scene.json``)."""
     path = Path(case) / "scene.json"
     if not path.exists():
         raise SceneError(f"{case} has no scene.json: not a generated drum case")
-    record = json.loads(path.read_text())
-    record.pop("derived", None)
-    # a record written before a field existed ran with that field's default
-    # of the time, not today's
-    record = {**_DEFAULTS_BEFORE_2026_12_17, **record}
-    return from_mapping(record.pop("name"), record)
+    return scene_from_record(json.loads(path.read_text()))

@@ -22,7 +22,7 @@ from typing import Any
 # the helpers every kind of case shares, re-exported: callers import them from here
 from cases.casefiles import (ROOT, TEMPLATES, check_target, foam_text, has_results, read_scene,
                              render, scene_record, write_rendered)
-from cases.scene import Scene, SceneError, load_scene
+from cases.scene import Scene, SceneError, load_scene, scene_differences
 from mesh.drum_mesh import GEO_FILE, cell_count
 
 __all__ = ["ROOT", "TEMPLATES", "foam_text", "generate", "has_results", "parse_overrides",
@@ -250,8 +250,7 @@ def table_differences(scene: Scene, may_differ: tuple[str, ...] = ("end_time",))
         current = load_scene(scene.name)
     except SceneError:
         return []
-    keys = [k for k in scene.__dataclass_fields__
-            if k not in may_differ and getattr(scene, k) != getattr(current, k)]
+    keys = scene_differences(scene, current, may_differ)
     if not keys:
         return []
     diffs = ", ".join(f"{k} (case {getattr(scene, k)!r}, table {getattr(current, k)!r})"

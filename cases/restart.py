@@ -31,9 +31,11 @@ import json
 import tarfile
 from pathlib import Path
 
+from cases.casefiles import scene_from_record
 from cases.run import reached_end, set_aside_incomplete, written_times
+from cases.scene import Scene, scene_differences
 from cases.storage import kept_when_thinned
-from postprocess.io import run_status, time_folder
+from postprocess.io import RUN_STATUS, run_status, time_folder
 
 #: files and folders of a case an archive always holds (when present)
 CASE_ITEMS = ("Allrun", "Allclean", "scene.json", "drum.geo", "system", "constant", "0.orig", "0",
@@ -156,26 +158,22 @@ def restore(archive: Path, case: Path) -> float:
     return times[-1] if times else 0.0
 
 
-def scene_changes(archive: Path, scene, ignore: tuple[str, ...] = ()) -> list[str]:
+def scene_changes(archive: Path, scene: Scene, ignore: tuple[str, ...] = ()) -> list[str]:
     """The parameters in which ``scene`` differs from the scene ``archive`` was packed from.
 
-    ``ignore``: parameters that may differ (``end_time``, for a run to be extended).
+    A parameter the archive's record predates counts with its default of
+    then (:func:`cases.casefiles.scene_from_record`). ``ignore``: parameters
+    that may differ (``end_time``, for a run to be extended).
     """
-    import tempfile
-
-    from cases.generate import generate
-
-    with tempfile.TemporaryDirectory() as tmp:
-        now = json.loads((generate(scene, Path(tmp) / "case") / "scene.json").read_text())
     with tarfile.open(archive, "r:xz") as tar:
         member = tar.extractfile("scene.json")
         if member is None:
             raise RestartError(f"{archive} holds no scene.json")
-        then = json.load(member)
-    return sorted(k for k in {*now, *then} if now.get(k) != then.get(k) and k not in ignore)
+        then = scene_from_record(json.load(member))
+    return sorted(scene_differences(then, scene, ignore))
 
 
-def restore_scene(archive: Path, case: Path, scene, ignore: tuple[str, ...] = ()) -> float:
+def restore_scene(archive: Path, case: Path, scene: Scene, ignore: tuple[str, ...] = ()) -> float:
     """Restore ``archive`` into ``case`` if it was packed from ``scene``; the resume time.
 
     Resuming a run under changed parameters would mix two scenes: an
@@ -190,16 +188,54 @@ def restore_scene(archive: Path, case: Path, scene, ignore: tuple[str, ...] = ()
     return restore(archive, case)
 
 
-def carry_over(case: Path, archive: Path, thinned_from: float | None = None) -> str | None:
+def restore_or_start_over(archive: Path, case: Path, scene: Scene,
+                          ignore: tuple[str, ...] = ()) -> str | None:
+    """Restore ``case`` from ``archive`` when the case is not on disk and the archive is.
+
+    Returns what was done, as a line to print, or None (nothing to do). An
+    archive packed from another scene (those in ``ignore`` aside) is not
+    restored, and the case folder is removed, to start over.
+    """
+    import shutil
+
+    if (Path(case) / "scene.json").exists() or not Path(archive).exists():
+        return None
+    try:
+        t = restore_scene(archive, case, scene, ignore)
+        return f"{Path(case).name}: restored from {archive}, resumes from t = {t:g} s"
+    except RestartError as err:
+        shutil.rmtree(case, ignore_errors=True)
+        return f"{Path(case).name}: starts over: {err}"
+
+
+def _same_run(archive: Path, case: Path) -> bool:
+    """Whether ``archive`` holds the run as ``case`` has it now: the same status and time."""
+    with tarfile.open(archive, "r:xz") as tar:
+        try:
+            member = tar.extractfile(RUN_STATUS.as_posix())
+        except KeyError:
+            return False
+        then = json.load(member) if member is not None else {}
+    now = run_status(case)
+    return all(then.get(k) == now.get(k) for k in ("status", "sim_time"))
+
+
+def carry_over(case: Path, archive: Path, thinned_from: float | None = None,
+               skip_unchanged: bool = False) -> str | None:
     """After a run: pack the case into ``archive`` if it stopped or reached its end.
 
     A stopped run's archive lets another checkout resume it; a finished
     one's lets it draw the figures and tables, or run the case further,
-    without running it again. Returns what was done, as a line to print, or
-    None (a run that failed or diverged is not packed: resumed, it would
-    fail again).
+    without running it again. With ``skip_unchanged``, an archive that holds
+    the run's status and time as they are is kept (a restored case measured
+    again is not packed again). Returns what was done, as a
+    line to print, or None (a run that failed or diverged is not packed:
+    resumed, it would fail again).
     """
     if not (reached_end(case) or run_status(case).get("status") == "interrupted"):
+        return None
+    archive = Path(archive)
+    if skip_unchanged and archive.exists() and _same_run(archive, case):
         return None
     archive = pack(case, archive, thinned_from)
     state = "finished" if reached_end(case) else "stopped"

@@ -489,6 +489,12 @@ def from_mapping(name: str, raw: dict[str, Any]) -> Scene:
     return scene
 
 
+def scene_differences(a: Scene, b: Scene, may_differ: tuple[str, ...] = ()) -> list[str]:
+    """The parameters in which two scenes differ, those named in ``may_differ`` aside."""
+    return [k for k in a.__dataclass_fields__
+            if k not in may_differ and getattr(a, k) != getattr(b, k)]
+
+
 def _positive(scene: Scene, *keys: str) -> None:
     for key in keys:
         if getattr(scene, key) <= 0:

@@ -13,12 +13,11 @@ from __future__ import annotations
 import json
 import shutil
 import subprocess
-from dataclasses import replace
 from pathlib import Path
 from typing import Iterable
 
 from cases.generate import generate, read_scene
-from cases.scene import Scene
+from cases.scene import Scene, scene_differences
 
 
 #: The scene table's defaults until 2026-12-15 where they have changed since
@@ -86,8 +85,7 @@ def prepare_case(scene: Scene, case: Path, mesh_from: Path | None = None,
         and drum diameter (the initial fields are still set for this case).
     """
     if (case / "scene.json").exists() and (case / "0").is_dir():
-        kept = read_scene(case)
-        if replace(kept, **{k: getattr(scene, k) for k in may_differ}) != scene:
+        if scene_differences(read_scene(case), scene, may_differ):
             raise SystemExit(f"{case} holds another scene than '{scene.name}' asks for;"
                              " remove it or use another work folder")
         return case

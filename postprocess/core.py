@@ -481,6 +481,20 @@ def read_core(case_path: Path | str) -> list[dict]:
     return [typed_row(r) for r in read_table(path)] if path.exists() else []
 
 
+def core_series(rows: list[dict], column: str) -> tuple[np.ndarray, np.ndarray]:
+    """The times and one column of :func:`read_core`'s rows; NaN where a time had no bed.
+
+    Raises
+    ------
+    KeyError
+        When no row holds ``column``.
+    """
+    if not any(column in r for r in rows):
+        raise KeyError(f"no row of core.csv holds {column!r}")
+    return (np.array([float(r["time"]) for r in rows]),
+            np.array([float(r.get(column, math.nan)) for r in rows]))
+
+
 def summary_lines(summary: dict) -> list[str]:
     """The summary as console lines: the centre, the last time's and last revolution's index."""
     c = summary["circulation_centre"]

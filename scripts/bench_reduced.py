@@ -16,8 +16,9 @@ fractions of the times before it) the same measures, averaged over the
 written times of its last revolution (:func:`reference_times`; the newest
 time alone where the archive holds no other), are the reference, and a
 second reduced case takes its kinematics from that run
-(``reduced_kinematics = "case"``). The DEM references are averaged the same way. Where only the full run's indices are
-archived (``docs/results/<scene>/indices.csv``), its Lacey index and radial
+(``reduced_kinematics = "case"``). The DEM references are averaged the
+same way. Where only the full run's indices are archived
+(``docs/results/<scene>/indices.csv``), its Lacey index and radial
 segregation over its last revolution are the reference. Then a grid study
 (``reduced_cells_across_layer``) of fill15, and the segregation sweep at
 this level (``cases/sweeps/segregation_reduced.toml``, ``drum-case sweep``
@@ -74,18 +75,20 @@ COLUMNS = ("scene", "level", "kinematics", "angle_deg", "cells_across_layer", "b
            "radial_segregation_reference", "radial_segregation_error")
 
 
-def measures(case: DrumCase, times: float | list[float]) -> dict[str, float]:
+def measures(case: DrumCase, times: float | list[float] | tuple[float, ...]) -> dict[str, float]:
     """Lacey (10 mm windows), radial index about the centroid, radial segregation.
 
     At one written time, or the mean of each over a list of times.
     """
     from postprocess.segregation import radial_segregation
 
+    if isinstance(times, (list, tuple)) and not times:
+        raise ValueError("parameter 'times' is empty: no written time to measure")
     a, b = small_and_large(case)
     mesh = case.mesh
     windows = WindowMap.build(mesh.polygons, WINDOW)
     rows = []
-    for t in times if isinstance(times, list) else [times]:
+    for t in times if isinstance(times, (list, tuple)) else [times]:
         aa, ab = case.field(f"alpha.{a['name']}", t), case.field(f"alpha.{b['name']}", t)
         lacey = mixing_indices(bed_samples(aa, ab, mesh.areas, mesh.depth, a["diameter"],
                                            b["diameter"], windows)).lacey
@@ -99,10 +102,15 @@ def measures(case: DrumCase, times: float | list[float]) -> dict[str, float]:
 
 
 def reference_times(case: DrumCase) -> list[float]:
-    """The written times of a reference's last revolution that hold its solids fractions."""
+    """The written times after 0 of a reference's last revolution that hold its solids fractions.
+
+    The initial bed is left out: a run shorter than a revolution is
+    averaged over what it computed.
+    """
     from postprocess.core import window_times
 
-    return window_times(case, 1.0, need=tuple(f"alpha.{p}" for p in case.solid_phases))
+    times = window_times(case, 1.0, need=tuple(f"alpha.{p}" for p in case.solid_phases))
+    return [t for t in times if t > 0] or times[-1:]
 
 
 def over(times: list[float]) -> str:

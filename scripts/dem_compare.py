@@ -536,16 +536,19 @@ def main(argv: list[str] | None = None) -> int:
             if r["scene"] not in pairs]
     if kept:
         print(f"kept from {_rel(args.output)}: the rows of"
-              f" {', '.join(sorted({r['scene'] for r in kept}))} (no DEM case on disk)")
-    write_table(args.output, kept + rows, columns=COLUMNS)
-    if pairs:
+              f" {', '.join(sorted({r['scene'] for r in kept}))} (no DEM case on disk);"
+              " the figure, which would lose them, is not drawn again")
+    rows = sorted(kept + rows, key=lambda r: SCENES.index(r["scene"]))   # stable within a scene
+    write_table(args.output, rows, columns=COLUMNS)
+    if pairs and not kept:
         figure(args.output.with_suffix(".png"), pairs)
     shown = ("scene", "level", "label", "status", "revolutions", "window_rev", "wall_s_per_rev",
              "steady_rev", "angle_deg", "layer_mm", "surface_speed_mps", "radial_index",
              "lacey", "l1_c")
     print(markdown_table(list(shown), [[r[k] for k in shown] for r in rows]))
     print(f"load average at the end: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
-    print(f"-> {_rel(args.output)}" + (f", {_rel(args.output.with_suffix('.png'))}" if pairs else ""))
+    print(f"-> {_rel(args.output)}" + (f", {_rel(args.output.with_suffix('.png'))}"
+                                       if pairs and not kept else ""))
     return 0
 
 

@@ -60,8 +60,8 @@ from postprocess.io import time_folders
 from postprocess.tables import require_positive, write_table
 
 SOLVER = "reactingMultiphaseEulerFoam"
-#: the step controls the command line may set, each as its scene parameter
-#: (``--max-co`` ...; default: the scene's, which validates them): type, help
+
+
 def _flag(text: str) -> bool:
     """``true``/``false`` (or yes/no, 1/0) from the command line."""
     value = {"true": True, "yes": True, "1": True, "false": False, "no": False, "0": False}.get(
@@ -71,6 +71,8 @@ def _flag(text: str) -> bool:
     return value
 
 
+#: the step controls the command line may set, each as its scene parameter
+#: (``--max-co`` ...; default: the scene's, which validates them): type, help
 STEP_CONTROLS = {
     "max_co": (float, "the solver's Courant number"),
     "max_delta_t": (float, "the solver's largest step [s]"),

@@ -49,12 +49,12 @@ import argparse
 import dataclasses
 import json
 import math
-import shutil
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from cases.restart import restore_or_start_over
 from cases.run import run_case, written_times
 from cases.scene import load_scene
 from cases.study import Study, add_arguments
@@ -68,7 +68,7 @@ SCENE = "size"
 #: of the relaxation itself; rows made at 0.1 say so in their span column
 SMOOTH_REV = 0.2
 #: each variant's last c-map (postprocess.core.core_map)
-FIGURES = Path("docs/results/segregation")
+FIGURES = Path(__file__).resolve().parent.parent / "docs" / "results" / "segregation"
 #: the size scene's solid-solid closures before the dense-regime ones
 #: what every variant sets whatever the scene table's current values: eq 7's
 #: own collisional pressure and no shear gate unless a variant says otherwise
@@ -219,30 +219,12 @@ def archive_of(case: Path) -> Path:
     return FIGURES / f"{case.name}.tar.xz"
 
 
-def restore_archived(name: str, case: Path, scene) -> None:
-    """A case not on disk whose archive is: restored, to resume or to be measured again.
-
-    An archive of the variant under other parameters (its end time aside) is
-    not restored: the case starts over.
-    """
-    from cases.restart import RestartError, restore_scene
-
-    packed = archive_of(case)
-    if (case / "scene.json").exists() or not packed.exists():
-        return
-    try:
-        t = restore_scene(packed, case, scene, ignore=("end_time",))
-        print(f"{name}: restored from {packed}, resumes from t = {t:g} s", flush=True)
-    except RestartError as err:
-        print(f"{name}: starts over: {err}", flush=True)
-        shutil.rmtree(case, ignore_errors=True)
-
-
 def archive(name: str, case: Path) -> None:
     """Pack a finished or stopped variant, with its last revolution's solids fractions.
 
     Another checkout then measures it, draws its map, resumes it or feeds
-    the reduced level's bench with a mean over that revolution.
+    the reduced level's bench with a mean over that revolution. An archive
+    that already holds the run as it is stays as it is.
     """
     from cases.restart import RestartError, carry_over
 
@@ -251,7 +233,8 @@ def archive(name: str, case: Path) -> None:
         return
     try:
         said = carry_over(case, archive_of(case),
-                          thinned_from=max(0.0, times[-1] - DrumCase(case).period))
+                          thinned_from=max(0.0, times[-1] - DrumCase(case).period),
+                          skip_unchanged=True)
     except RestartError as err:
         said = f"{name}: not packed: {err}"
     if said:
@@ -260,7 +243,7 @@ def archive(name: str, case: Path) -> None:
 
 def measure_variant(name: str, case: Path, early: float) -> dict:
     """The measures of the module docstring, for one finished (or stopped) case."""
-    from postprocess.core import core_map, core_report, read_core
+    from postprocess.core import core_map, core_report, core_series, read_core
     from postprocess.flux import flux_report
     from postprocess.mixing import mixing_report, window_means
     from postprocess.report import report
@@ -272,9 +255,8 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
     period = c.period
     summary = core_report(c)
     rows = read_core(case)
-    t = np.array([float(r["time"]) for r in rows])
     # a time without a bed (its row names the error) has no index: NaN
-    ri = np.array([float(r.get("radial_index_centroid", math.nan)) for r in rows])
+    t, ri = core_series(rows, "radial_index_centroid")
     fit = fit_relaxation(t / period, ri)
     smooth = fit_relaxation(t / period, ri, smooth_over=SMOOTH_REV)
     last = t >= t[-1] - period + 1e-9
@@ -383,7 +365,9 @@ def main(argv: list[str] | None = None) -> int:
             return (measure_variant(name, case, args.early) if case.is_dir() else None), case
         scene = variant_scene(name, args.cells, args.revolutions)
         case = STUDY.case(workdir, name)
-        restore_archived(name, case, scene)
+        said = restore_or_start_over(archive_of(case), case, scene, ignore=("end_time",))
+        if said:
+            print(said, flush=True)
         case = STUDY.prepare(scene, workdir, name, mesh_from)
         if run_case(case, end_time=scene.end_time, progress_every=300, out=sys.stdout):
             failed.append(name)

@@ -74,12 +74,11 @@ from __future__ import annotations
 
 import argparse
 import asyncio
-import shutil
 import sys
 from pathlib import Path
 
 from cases.batch import NOT_STARTED, run_cases
-from cases.restart import RestartError, carry_over, restore_scene
+from cases.restart import RestartError, carry_over, restore_or_start_over
 from cases.run import reached_end
 from cases.scene import load_scene
 from cases.study import Study
@@ -302,14 +301,9 @@ def _prepare(args: argparse.Namespace, to_run: list[str], cases: dict[str, Path]
     meshed: dict[int, Path] = {}
     for name in to_run:
         scene = variant_scene(name, args.horizon, args.write_interval, args.defaults)
-        packed = runs / (cases[name].name + ".tar.xz")
-        if packed.exists() and not (cases[name] / "scene.json").exists():
-            try:
-                t = restore_scene(packed, cases[name], scene)
-                print(f"{name}: restored from {packed}, resumes from t = {t:g} s", flush=True)
-            except RestartError as err:
-                print(f"{name}: starts over: {err}", flush=True)
-                shutil.rmtree(cases[name], ignore_errors=True)
+        said = restore_or_start_over(runs / (cases[name].name + ".tar.xz"), cases[name], scene)
+        if said:
+            print(said, flush=True)
         prepare_case(scene, cases[name], meshed.get(scene.cells))
         meshed.setdefault(scene.cells, cases[name])
 

@@ -25,7 +25,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from postprocess.core import read_core  # noqa: E402
+from postprocess.core import core_series, read_core  # noqa: E402
 from postprocess.io import DrumCase  # noqa: E402
 from postprocess.timeseries import fit_relaxation  # noqa: E402
 
@@ -33,7 +33,13 @@ from postprocess.timeseries import fit_relaxation  # noqa: E402
 def swing_periods(t: np.ndarray, y: np.ndarray, after: float, n: int = 3) -> list[float]:
     """The ``n`` periods of the largest peaks of the spectrum of ``y`` for ``t > after``.
 
-    The series is taken as evenly written (its mean step); its mean is removed first.
+    The series is taken as evenly written (its mean step); its mean is
+    removed first, and NaN values are left out.
+
+    Raises
+    ------
+    ValueError
+        When fewer than 8 values lie after ``after``.
     """
     keep = (t > after) & np.isfinite(y)
     tt, yy = t[keep], y[keep] - np.mean(y[keep])
@@ -60,12 +66,12 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|---|---|")
     for case in args.cases:
         period = DrumCase(case).period
-        rows = read_core(case)
-        if not rows or args.column not in rows[0]:
-            parser.error(f"{case}: no column {args.column!r} in postProcessing/core.csv")
-        t = np.array([float(r["time"]) for r in rows]) / period
-        y = np.array([float(r.get(args.column, "nan")) for r in rows])
-        periods = ", ".join(f"{p:.2f}" for p in swing_periods(t, y, after=1.0))
+        try:
+            t, y = core_series(read_core(case), args.column)
+            periods = ", ".join(f"{p:.2f}" for p in swing_periods(t / period, y, after=1.0))
+        except (KeyError, ValueError) as err:
+            parser.error(f"{case}: {err.args[0]}")
+        t = t / period
         for span in (None, *args.spans):
             fit = fit_relaxation(t, y, smooth_over=span)
             tau = f"{fit.tau:.2f}" if fit.fitted else "-"

@@ -7,7 +7,6 @@ import json
 import subprocess
 import tarfile
 
-import numpy as np
 import pytest
 
 from conftest import requires_openfoam
@@ -92,14 +91,12 @@ def test_a_pack_with_thinned_times_keeps_a_window_s_maps_and_resumes(tmp_path):
     # the thinned time keeps the bed measures taken while it was whole
     again = {round(r.time, 6): r.active_layer_mm for r in report(elsewhere, maps=False)}
     assert again[0.2] == pytest.approx(layers[0.2], abs=0.01, nan_ok=True)   # as in bed.csv
-    # the reduced bench's reference: the measures averaged over those times
-    from bench_reduced import measures, reference_times
+    # the reduced bench's reference: the thinned and the whole time, not the initial bed
+    from bench_reduced import over, reference_times
 
     times = reference_times(case)
-    assert times == pytest.approx([0.0, 0.2, 0.3])
-    mean = measures(case, times)
-    each = [measures(case, t) for t in times]
-    assert mean["lacey"] == pytest.approx(np.mean([m["lacey"] for m in each]))
+    assert times == pytest.approx([0.2, 0.3])
+    assert over(times) == "mean over t = 0.2-0.3 s (2 times)"
     # the command line packs the same
     from cases.cli import main
 

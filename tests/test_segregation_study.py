@@ -58,7 +58,7 @@ def test_a_variant_is_packed_and_another_checkout_runs_it_on(tmp_path, monkeypat
     assert packed.exists()
     # elsewhere, asked for twice the revolutions: restored, then run on
     assert study.main([*common, "--revolutions", "0.01", "--workdir", str(there)]) == 0
-    assert "default closures: restored from" in capsys.readouterr().out
+    assert "default_closures: restored from" in capsys.readouterr().out
     times = sorted(float(p.name) for p in (there / "default_closures").iterdir()
                    if p.name.replace(".", "").isdigit())
     assert times == pytest.approx([0.0, 0.15, 0.3])     # the archived time, then on
