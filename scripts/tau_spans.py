@@ -33,8 +33,10 @@ from postprocess.timeseries import fit_relaxation  # noqa: E402
 def swing_periods(t: np.ndarray, y: np.ndarray, after: float, n: int = 3) -> list[float]:
     """The ``n`` periods of the largest peaks of the spectrum of ``y`` for ``t > after``.
 
-    The series is taken as evenly written (its mean step); its mean is
-    removed first, and NaN values are left out.
+    The series is taken as evenly written (its mean step); its linear
+    trend is removed first, NaN values are left out, and periods longer than
+    half the record are not counted (what is left of the relaxation falls
+    there).
 
     Raises
     ------
@@ -42,13 +44,15 @@ def swing_periods(t: np.ndarray, y: np.ndarray, after: float, n: int = 3) -> lis
         When fewer than 8 values lie after ``after``.
     """
     keep = (t > after) & np.isfinite(y)
-    tt, yy = t[keep], y[keep] - np.mean(y[keep])
+    tt, yy = t[keep], y[keep]
     if len(tt) < 8:
         raise ValueError(f"fewer than 8 written times after t = {after:g}")
+    yy = yy - np.polyval(np.polyfit(tt, yy, 1), tt)
     step = float(np.mean(np.diff(tt)))
     power = np.abs(np.fft.rfft(yy)) ** 2
     freq = np.fft.rfftfreq(len(yy), step)
-    order = [k for k in np.argsort(power)[::-1] if freq[k] > 0][:n]
+    shortest = 2.0 / (tt[-1] - tt[0])
+    order = [k for k in np.argsort(power)[::-1] if freq[k] > shortest][:n]
     return [float(1 / freq[k]) for k in order]
 
 
