@@ -34,7 +34,7 @@ from pathlib import Path
 from cases.casefiles import scene_from_record
 from cases.run import reached_end, set_aside_incomplete, written_times
 from cases.scene import Scene, scene_differences
-from cases.storage import kept_when_thinned
+from cases.storage import THIN_KEEP, kept_when_thinned
 from postprocess.io import RUN_STATUS, run_status, time_folder
 
 #: files and folders of a case an archive always holds (when present)
@@ -79,13 +79,16 @@ def _no_images(member: tarfile.TarInfo) -> tarfile.TarInfo | None:
     return None if member.name.endswith(".png") else member
 
 
-def pack(case: Path, archive: Path, thinned_from: float | None = None) -> Path:
+def pack(case: Path, archive: Path, thinned_from: float | None = None,
+         keep: tuple[str, ...] = THIN_KEEP) -> Path:
     """Write ``case``'s restart archive to ``archive`` (a ``.tar.xz``).
 
     With ``thinned_from`` [s], the written times from then on before the
-    newest go in too, thinned to their solids fractions
-    (:data:`cases.storage.THIN_KEEP`): what a window mean of the maps needs
-    (``scripts/speed_error.py``) when its run stops inside the window.
+    newest go in too, thinned to the fields ``keep`` names (default the
+    solids fractions, :data:`cases.storage.THIN_KEEP`): what a window mean
+    of the maps needs (``scripts/speed_error.py``) when its run stops inside
+    the window; with the velocities too, what ``scripts/dem_compare.py``
+    measures of a DEM case at every time.
 
     Raises
     ------
@@ -122,18 +125,19 @@ def pack(case: Path, archive: Path, thinned_from: float | None = None) -> Path:
         if newest is not None:
             tar.add(newest, arcname=newest.name)
             if thinned_from is not None:
-                _add_thinned(tar, case, thinned_from, float(newest.name))
+                _add_thinned(tar, case, thinned_from, float(newest.name), keep)
     partial.replace(archive)        # never a half-written archive under the real name
     return archive
 
 
-def _add_thinned(tar: tarfile.TarFile, case: Path, start: float, newest: float) -> None:
-    """Add the times in [``start``, ``newest``) with only their solids fractions."""
+def _add_thinned(tar: tarfile.TarFile, case: Path, start: float, newest: float,
+                 keep: tuple[str, ...] = THIN_KEEP) -> None:
+    """Add the times in [``start``, ``newest``) with only the fields ``keep`` names."""
     for t in written_times(case):
         if start - 1e-9 <= t < newest - 1e-9 and t > 0:
             folder = time_folder(case, t)
             for field in sorted(folder.iterdir()):
-                if field.is_file() and kept_when_thinned(field.name):
+                if field.is_file() and kept_when_thinned(field.name, keep):
                     tar.add(field, arcname=f"{folder.name}/{field.name}")
 
 

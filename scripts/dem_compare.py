@@ -460,6 +460,28 @@ def figure(path: Path, pairs: dict[str, tuple[Measured, list[tuple[ModelCase, Me
     return path
 
 
+def dem_case_or_archive(case: Path, workdir: Path) -> Path:
+    """A DEM case on disk, or else its coarse-grained fields restored from their archive.
+
+    ``scripts/dem_study.py`` packs every written time's fields into
+    ``docs/results/dem/<case>/fields.tar.xz``; a checkout without the case
+    measures that (restored once into ``workdir/<case>``). Without either,
+    ``case`` itself (reported as missing).
+    """
+    from cases.restart import restore
+
+    from dem_study import ARCHIVE, FIELDS
+
+    packed = ARCHIVE / case.name / FIELDS
+    if (case / "scene.json").exists() or not packed.exists():
+        return case
+    restored = workdir / case.name
+    if not (restored / "scene.json").exists():
+        print(f"{case.name}: not on disk; its fields restored from {_rel(packed)}", flush=True)
+        restore(packed, restored)
+    return restored
+
+
 # -------------------------------------------------------------------- main
 def compare_all(models: list[ModelCase], dem_cases: dict[str, Path]
                 ) -> tuple[list[dict[str, str]], dict]:
@@ -505,7 +527,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("-o", "--output", type=Path, default=RESULTS / "dem_compare.csv")
     args = parser.parse_args(argv)
     os.environ.setdefault("MPLBACKEND", "Agg")
-    dem_cases = {s: args.dem_root / f"{s}_dem" for s in SCENES}
+    dem_cases = {s: dem_case_or_archive(args.dem_root / f"{s}_dem", args.workdir)
+                 for s in SCENES}
     print(f"load average at the start: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores",
           flush=True)
     models: list[ModelCase] = []

@@ -46,6 +46,8 @@ from cases.scene import dem_grain_counts, dem_slab_depth, load_scene  # noqa: E4
 SCENES = ("scaled_size_dem", "scaled_density_dem")
 TABLE = ROOT / "docs" / "results" / "dem_study.csv"
 ARCHIVE = ROOT / "docs" / "results" / "dem"
+#: a DEM case's coarse-grained fields of every written time, in its archive folder
+FIELDS = "fields.tar.xz"
 _LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps")
 _CPU = re.compile(r"^([0-9.]+)% CPU use")
 
@@ -124,11 +126,14 @@ def archive(case: Path) -> Path:
 
     The restart, put back in ``restart/`` of a freshly generated case, lets
     ``drum-case run`` resume the run in another checkout (the dumps, tens of
-    MB, stay in the case).
+    MB, stay in the case). The coarse-grained fields of every written time
+    go to ``fields.tar.xz`` (:data:`FIELDS`), from which
+    ``scripts/dem_compare.py`` measures the case in a checkout without it.
     """
     import shutil
 
     from cases.dem import restart_files
+    from cases.restart import pack
 
     out = ARCHIVE / case.name
     out.mkdir(parents=True, exist_ok=True)
@@ -149,6 +154,7 @@ def archive(case: Path) -> Path:
         old.unlink()
     if restarts:
         shutil.copy(restarts[-1][1], out / restarts[-1][1].name)
+    pack(case, out / FIELDS, thinned_from=0.0, keep=("alpha.*", "U.*"))
     return out
 
 

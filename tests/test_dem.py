@@ -245,7 +245,7 @@ def _write_dump(path: Path, step: int, rows: np.ndarray) -> None:
 @requires_openfoam
 @pytest.mark.openfoam
 @pytest.mark.slow
-def test_dem_case_is_coarse_grained_onto_its_mesh_and_reported(tmp_path):
+def test_dem_case_is_coarse_grained_onto_its_mesh_and_reported(tmp_path, monkeypatch):
     """A generated DEM case's mesh (Allrun -mesh), dumps of its fill at rest: the
     coarse-grained times hold each phase's mass, and drum-post report reads them."""
     from postprocess.coarse_grain import coarse_grain_case
@@ -275,3 +275,15 @@ def test_dem_case_is_coarse_grained_onto_its_mesh_and_reported(tmp_path):
                            "--no-maps"], cwd=ROOT, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert (case / "postProcessing" / "bed.csv").exists()
+    # archived with its fields (scripts/dem_study.py), measured elsewhere from them
+    import dem_study
+    from dem_compare import dem_case_or_archive
+
+    monkeypatch.setattr(dem_study, "ARCHIVE", tmp_path / "archive")
+    out = dem_study.archive(case)
+    assert (out / dem_study.FIELDS).exists() and (out / "bed.csv").exists()
+    restored = dem_case_or_archive(tmp_path / "absent" / case.name, tmp_path / "elsewhere")
+    assert restored == tmp_path / "elsewhere" / case.name
+    assert DrumCase(restored).times() == c.times()
+    assert np.array_equal(DrumCase(restored).field("U.heavy", scene.write_interval),
+                          c.field("U.heavy", scene.write_interval))

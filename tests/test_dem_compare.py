@@ -145,3 +145,24 @@ def test_a_checkout_without_the_dem_cases_keeps_the_table(tmp_path):
     assert main(["--no-reduced", "--dem-root", str(tmp_path / "none"), "-o", str(table),
                  "--workdir", str(tmp_path / "work")]) == 0
     assert read_table(table) == before and len(before) > 4
+
+
+def test_a_dem_case_not_on_disk_is_measured_from_its_fields_archive(cases, measured, tmp_path,
+                                                                     monkeypatch):
+    """dem_study packs every time's fields; dem_compare restores and measures them the same."""
+    import dem_study
+    from cases.restart import pack
+    from dem_compare import dem_case_or_archive
+
+    monkeypatch.setattr(dem_study, "ARCHIVE", tmp_path / "dem")
+    pack(cases["reference"], tmp_path / "dem" / "scaled_size_dem" / dem_study.FIELDS,
+         thinned_from=0.0, keep=("alpha.*", "U.*"))
+    absent = tmp_path / "cases" / "scaled_size_dem"
+    restored = dem_case_or_archive(absent, tmp_path / "work")
+    assert restored == tmp_path / "work" / "scaled_size_dem"
+    again = measure_case(restored)
+    assert again.times == pytest.approx(measured["reference"].times)
+    for key in ("radial_index", "lacey"):
+        assert np.allclose(again.series(key), measured["reference"].series(key), equal_nan=True)
+    # a case on disk is used as it is
+    assert dem_case_or_archive(cases["reference"], tmp_path / "work") == cases["reference"]
