@@ -50,6 +50,8 @@ SOLVER_MODELS = {
 FILL_DEFINITIONS = ("height", "volume")
 #: what the mu(I) friction acts on (src/twoPhaseKineticTheory: muI)
 FRICTION_PRESSURES = ("frictional", "total")
+#: GAMG smoothers of v1912 for the symmetric p_rgh matrix
+PRESSURE_SMOOTHERS = ("DIC", "DICGaussSeidel", "GaussSeidel", "symGaussSeidel")
 #: each solid's own closure, or the mixture's: friction_stress, collisional_pressure
 CLOSURE_SHARES = ("phase", "mixture")
 #: "mixed": every phase at its share of alpha_initial everywhere in the bed;
@@ -239,6 +241,12 @@ class Scene:
     #: absolute tolerance of the final p_rgh solve: GAMG stalls at a round-off
     #: floor that grows with the cell count (1000 iterations a solve below it)
     pressure_tolerance: float = 1e-7
+    #: p_rgh's GAMG: the relative tolerance of the solves before the last
+    #: outer corrector's (the last solves to pressure_tolerance), the
+    #: smoother and the coarsest level's cells (v1912's default 10)
+    pressure_rel_tol: float = 0.01
+    pressure_smoother: str = "DIC"
+    pressure_coarsest_cells: int = 10
     #: written to PIMPLE, but neither v1912 multiphase Euler solver reads it
     #: (the speed study measured bit-identical fields): no effect
     momentum_predictor: bool = False
@@ -614,7 +622,13 @@ def validate(scene: Scene) -> None:
               "max_co", "max_delta_t", "write_interval", "air_viscosity", "cells",
               "n_procs", "n_outer_correctors", "n_correctors", "n_alpha_subcycles",
               "monitor_interval", "mesh_ring_progression", "theta_initial", "max_nut",
-              "pressure_tolerance")
+              "pressure_tolerance", "pressure_coarsest_cells")
+    if not 0.0 <= scene.pressure_rel_tol < 1.0:
+        raise SceneError(f"parameter 'pressure_rel_tol' must lie in [0, 1), got"
+                         f" {scene.pressure_rel_tol}")
+    if scene.pressure_smoother not in PRESSURE_SMOOTHERS:
+        raise SceneError(f"parameter 'pressure_smoother' must be one of {PRESSURE_SMOOTHERS},"
+                         f" got {scene.pressure_smoother!r}")
     if not 0.0 < scene.alpha_initial < scene.alpha_max < 1.0:
         raise SceneError("parameters 'alpha_initial' < 'alpha_max' < 1 are required, got"
                          f" {scene.alpha_initial} and {scene.alpha_max}")

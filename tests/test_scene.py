@@ -178,3 +178,23 @@ def test_virtual_mass_is_off_by_default_and_named_where_unavailable(tmp_path):
         load_scene("size", virtual_mass_coefficient=-0.5)
     with pytest.raises(SceneError, match="virtual_mass_coefficient.*reactingMultiphaseEulerFoam"):
         load_scene("monodisperse", solver="twoPhaseEulerFoam", virtual_mass_coefficient=0.5)
+
+
+def test_pressure_solver_and_outer_loop_settings_reach_fvsolution(tmp_path):
+    """The GAMG settings and residualControl of issue 25's levers, as generated."""
+    default = FoamFile(generate(load_scene("size", cells=1400), tmp_path / "a")
+                       / "system" / "fvSolution")
+    p = default["solvers"]["p_rgh"]
+    assert (p["smoother"], p["nCellsInCoarsestLevel"], p["relTol"]) == ("DIC", 10, 0.01)
+    assert "residualControl" not in default["PIMPLE"]
+    tuned = FoamFile(generate(load_scene("size", cells=1400, pressure_smoother="GaussSeidel",
+                                         pressure_coarsest_cells=50, pressure_rel_tol=0.05,
+                                         outer_residual_tolerance=1e-3), tmp_path / "b")
+                     / "system" / "fvSolution")
+    p = tuned["solvers"]["p_rgh"]
+    assert (p["smoother"], p["nCellsInCoarsestLevel"], p["relTol"]) == ("GaussSeidel", 50, 0.05)
+    assert tuned["PIMPLE"]["residualControl"]["p_rgh"]["tolerance"] == pytest.approx(1e-3)
+    for key, bad in (("pressure_smoother", "ILU"), ("pressure_rel_tol", 1.5),
+                     ("outer_residual_tolerance", -1.0)):
+        with pytest.raises(SceneError, match=key):
+            load_scene("size", **{key: bad})
