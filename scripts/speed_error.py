@@ -65,7 +65,7 @@ them.
 
 Usage::
 
-    python scripts/speed_error.py [--defaults current|cell-centred-schaeffer] [--workdir DIR]
+    python scripts/speed_error.py [--defaults current|cell-centred-schaeffer|segregation] [--workdir DIR]
         [--jobs 2] [--only NAME ...] [--horizon 10] [-o docs/results/speed_error.csv]
         [--archive DIR] [--rerun NAME ...] [--reference NAME]
 """
@@ -166,10 +166,17 @@ DEFAULTS: dict[str, dict] = {
     # study's own evidence, and the variants measured before stay comparable
     "current": {"max_delta_t": 5e-3},
     "cell-centred-schaeffer": {**CELL_CENTRED_SCHAEFFER_DEFAULTS, "delta_t": 1e-3},
+    # the scene table's size scene as it is (the segregation closures, the
+    # 1e-2 s cap), for issue 25's levers on the bidisperse default; its core
+    # builds over a revolution, so give it a horizon of one (--horizon 30
+    # --window-start 20)
+    "segregation": {},
 }
 #: where each defaults' cases and table go unless told
 OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),
-           "cell-centred-schaeffer": (Path("run/speed_error"), Path("docs/results/speed_error_cell_centred_schaeffer.csv"))}
+           "cell-centred-schaeffer": (Path("run/speed_error"), Path("docs/results/speed_error_cell_centred_schaeffer.csv")),
+           "segregation": (Path("run/speed_error_segregation"),
+                           Path("docs/results/speed_error_segregation.csv"))}
 
 
 def variant_scene(name: str, horizon: float, write_interval: float,
@@ -215,8 +222,9 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--defaults", choices=sorted(DEFAULTS), default="current",
                         help="the scene defaults the variants change (default: %(default)s)")
     parser.add_argument("--workdir", type=Path,
-                        help="where the cases live (default: run/speed_error_current, or"
-                             " run/speed_error for --defaults cell-centred-schaeffer)")
+                        help="where the cases live (default: by --defaults, OUTPUTS:"
+                             " run/speed_error_current, run/speed_error or"
+                             " run/speed_error_segregation)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--only", nargs="*",
                         help="variant names (and the reference, unless it is archived)")
@@ -231,9 +239,9 @@ def _parser() -> argparse.ArgumentParser:
                         help="start of the averaging window [s]")
     parser.add_argument("--write-interval", type=float, default=0.25)
     parser.add_argument("-o", "--output", type=Path,
-                        help="the CSV; the plot beside it (default: docs/results/speed_error.csv,"
-                             " or speed_error_cell_centred_schaeffer.csv for --defaults"
-                             " cell-centred-schaeffer)")
+                        help="the CSV; the plot beside it (default: by --defaults, OUTPUTS:"
+                             " docs/results/speed_error.csv, speed_error_cell_centred_schaeffer.csv"
+                             " or speed_error_segregation.csv)")
     parser.add_argument("--archive", type=Path,
                         help="where every finished variant's measures and compared maps are"
                              " kept (default: beside --output, <stem>_compared/): an archived"
