@@ -6,7 +6,7 @@
     drum-post flux CASE [--threshold 0.3] [--window-revolutions 1] [--wall-core 0.6]
     drum-post indices CASE [--window 0.01 | --cells] [--threshold 0.3] [--tol 0.01]
                            [--phases SMALL LARGE]
-    drum-post compare CASE_A CASE_B [--time T] [--map OUT.png]
+    drum-post compare CASE_A CASE_B [--time T] [--map OUT.png] [--revolutions R]
     drum-post montage CASE [CASE ...] -o OUT.png [--time T] [--label KEY ...] [--study]
     drum-post bounds CASE [--tol 0.01] [-o CSV]   (and the monitored volume jumps)
 """
@@ -78,6 +78,9 @@ def main(argv: list[str] | None = None) -> int:
     cp.add_argument("case_b", type=Path)
     cp.add_argument("--time", type=float, help="time to compare (default: each case's latest)")
     cp.add_argument("--map", type=Path, help="write a difference map (same mesh only)")
+    cp.add_argument("--revolutions", type=float,
+                    help="compare each case's mean over its last this many revolutions"
+                         " (its written times holding the solids fractions), not one time")
     mo = sub.add_parser("montage", help="maps of several cases side by side, one colour scale")
     mo.add_argument("cases", type=Path, nargs="+")
     mo.add_argument("-o", "--output", type=Path, required=True)
@@ -206,7 +209,21 @@ def main(argv: list[str] | None = None) -> int:
                     raise CaseError(f"{case.path}: no complete written time")
                 return times[-1] if args.time is None else min(times, key=lambda t: abs(t - args.time))
 
-            ta, tb = pick(a), pick(b)
+            if args.revolutions is not None:
+                from postprocess.core import window_times
+
+                if args.time is not None or args.map:
+                    raise CaseError("--revolutions compares time means: give no --time or --map")
+                if args.revolutions <= 0:
+                    raise CaseError(f"parameter '--revolutions' must be positive, got"
+                                    f" {args.revolutions}")
+                ta, tb = (window_times(c, args.revolutions,
+                                       need=tuple(f"alpha.{p}" for p in c.solid_phases))
+                          for c in (a, b))
+                for c, ts in ((a, ta), (b, tb)):
+                    print(f"{c.path.name}: mean over t = {ts[0]:g}-{ts[-1]:g} s ({len(ts)} times)")
+            else:
+                ta, tb = pick(a), pick(b)
             for d in compare(a, b, ta, tb):
                 print(f"{d.field:20s} L1 = {d.l1:.6g}  L2 = {d.l2:.6g}  (on {d.on})")
             if args.map:

@@ -101,3 +101,21 @@ def test_a_case_keeps_the_fields_it_is_told_to_and_finds_a_rounded_time(coarse_c
     assert np.all(DrumCase(written).field("alpha.particles", 5.0168211) == 0.0)
     with pytest.raises(Exception, match="no written time 5.0169"):
         DrumCase(written).field("alpha.particles", 5.0169)
+
+
+@requires_openfoam
+@pytest.mark.openfoam
+def test_compare_cli_takes_each_case_s_mean_over_its_last_revolutions(coarse_case, tmp_path,
+                                                                      capsys):
+    """--revolutions: time means (here of 0 and 1 s), not the newest times."""
+    c = DrumCase(coarse_case)
+    base = c.field("alpha.particles", 0.0)
+    a = _with_field(coarse_case, tmp_path / "a", np.where(base > 0, base - 0.1, 0.0))
+    b = _with_field(coarse_case, tmp_path / "b", base)
+    assert drum_post(["compare", str(a.path), str(b.path), "--revolutions", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "a: mean over t = 0-1 s (2 times)" in out
+    l1 = float(out.split("L1 = ")[1].split()[0])
+    share = c.mesh.areas[base > 0].sum() / c.mesh.areas.sum()
+    assert l1 == pytest.approx(0.05 * share, rel=1e-6)      # half the newest time's 0.1
+    assert drum_post(["compare", str(a.path), str(b.path), "--revolutions", "0"]) != 0
