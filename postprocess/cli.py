@@ -210,16 +210,14 @@ def main(argv: list[str] | None = None) -> int:
                 return times[-1] if args.time is None else min(times, key=lambda t: abs(t - args.time))
 
             if args.revolutions is not None:
-                from postprocess.core import window_times
+                from postprocess.core import fraction_window
 
                 if args.time is not None or args.map:
                     raise CaseError("--revolutions compares time means: give no --time or --map")
                 if args.revolutions <= 0:
                     raise CaseError(f"parameter '--revolutions' must be positive, got"
                                     f" {args.revolutions}")
-                ta, tb = (window_times(c, args.revolutions,
-                                       need=tuple(f"alpha.{p}" for p in c.solid_phases))
-                          for c in (a, b))
+                ta, tb = (fraction_window(c, args.revolutions) for c in (a, b))
                 for c, ts in ((a, ta), (b, tb)):
                     print(f"{c.path.name}: mean over t = {ts[0]:g}-{ts[-1]:g} s ({len(ts)} times)")
             else:

@@ -481,6 +481,11 @@ def read_core(case_path: Path | str) -> list[dict]:
     return [typed_row(r) for r in read_table(path)] if path.exists() else []
 
 
+def fraction_window(case: DrumCase, revolutions: float = 1.0) -> list[float]:
+    """:func:`window_times` of the times that hold every solid's fraction (thinned ones too)."""
+    return window_times(case, revolutions, need=tuple(f"alpha.{p}" for p in case.solid_phases))
+
+
 def core_series(rows: list[dict], column: str) -> tuple[np.ndarray, np.ndarray]:
     """The times and one column of :func:`read_core`'s rows; NaN where a time had no bed.
 

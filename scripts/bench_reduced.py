@@ -107,9 +107,9 @@ def reference_times(case: DrumCase) -> list[float]:
     The initial bed is left out: a run shorter than a revolution is
     averaged over what it computed.
     """
-    from postprocess.core import window_times
+    from postprocess.core import fraction_window
 
-    times = window_times(case, 1.0, need=tuple(f"alpha.{p}" for p in case.solid_phases))
+    times = fraction_window(case)
     return [t for t in times if t > 0] or times[-1:]
 
 
