@@ -54,11 +54,7 @@ def scene_values(scene: Scene) -> dict[str, str]:
         default_solid_values="\n".join(
             f"    volScalarFieldValue alpha.{p.name} 0" for p in solids),
         bed_regions=bed_regions(scene),
-        outer_residual_control=(
-            "residualControl\n    {\n        p_rgh\n        {\n"
-            f"            tolerance {_foam(scene.outer_residual_tolerance)};\n"
-            "            relTol 0;\n        }\n    }"
-            if scene.outer_residual_tolerance > 0 else "// no residualControl: every outer corrector runs"),
+        outer_residual_control=outer_residual_control(scene),
         indices_step=("# mixing and segregation indices of every written time\ndrum-post indices ."
                       if len(solids) == 2 else "# (one solid: no mixing indices)"),
     )
@@ -73,6 +69,15 @@ def scene_values(scene: Scene) -> dict[str, str]:
         # Two-phase templates name their one solid in case-wide files.
         values.update(phase_values(scene, 0))
     return values
+
+
+def outer_residual_control(scene: Scene) -> str:
+    """The PIMPLE ``residualControl`` of ``fvSolution``, or a comment where every corrector runs."""
+    if scene.outer_residual_tolerance <= 0:
+        return "// no residualControl: every outer corrector runs"
+    src = TEMPLATES / "common" / "_blocks" / "residualControl"
+    return render(src.read_text(), {"outer_residual_tolerance": _foam(scene.outer_residual_tolerance)},
+                  src).rstrip("\n")
 
 
 def bed_regions(scene: Scene) -> str:

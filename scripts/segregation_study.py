@@ -188,6 +188,14 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "scaled density, mixture theory": (
         DENSE_DRAG | {"solid_drag_cd": 0.2, "segregation_stress_fraction": "volumeFraction",
                       "collisional_pressure": "mixture"}, 2000),
+    # the density scenes' c_d fitted to Xiao et al.'s density segregation
+    # (scripts/segregation_calibration.py) in place of the size scenes'
+    "scaled density, mixture theory, c_d 0.63": (
+        DENSE_DRAG | {"solid_drag_cd": 0.63, "segregation_stress_fraction": "volumeFraction",
+                      "collisional_pressure": "mixture"}, 2000),
+    "density scene, mixture theory, c_d 0.21": (
+        DENSE_DRAG | {"solid_drag_cd": 0.21, "segregation_stress_fraction": "volumeFraction",
+                      "collisional_pressure": "mixture"}, None),
     "density scene, dense drag": (DENSE_DRAG, None),
     "density scene, dense drag, mixture collisional pressure": (
         DENSE_DRAG | {"collisional_pressure": "mixture"}, None),

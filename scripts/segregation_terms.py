@@ -11,8 +11,19 @@ reports, in the flowing layer and the passive bed (``postprocess.slip``):
   (``pPrime.<phase>``): the solver pushes each phase down its own fraction
   gradient with it, so a ratio far above 1 pushes the fines out of the
   dilating layer towards the free surface;
-- the segregation force on the fines along the flow and into the bed, and
-  the slip it alone would give, force/K_visc;
+- the segregation model's whole force on the fines along the flow and into
+  the bed (partition, remixing and the phase pressure's composition part
+  taken back), and the slip it alone would give, force/K_visc;
+- its partition term alone, ``(phi_s - f_s) grad(p)`` with p the contact
+  pressure (``pContact``, its gradient from ``postProcess``), the slip it
+  alone would give, and the contact support: the contact pressure's
+  gradient into the bed over the solids' weight into the bed (1 where the
+  contact pressure holds the bed up, as the partition's theory assumes);
+- the light grains' buoyancy in the mixture, ``alpha phi_s phi_l (rho_s -
+  rho_l) g`` on the fines (each solid's weight against its volume share of
+  a pressure gradient that holds the bed's weight: the mixture theory's
+  density segregation, which the solver applies through gravity and the
+  phase pressure), and the slip it alone would give, buoyancy/K_visc;
 - the slip of the fines against the large grains that the run shows.
 
 Usage::
@@ -40,7 +51,19 @@ from postprocess.io import DrumCase, time_folder
 from postprocess.slip import bed_regions
 from postprocess.tables import merge_table
 
-PAIR, LIFT = "smallAndLarge", "smallInLarge"
+
+
+def pair_names(case: DrumCase) -> tuple[str, str, float]:
+    """The phase pair's drag and lift (segregation) names, and the sign of the force on the fines.
+
+    Both name the scene's phases in their order (``cases.generate``), the
+    second capitalised (OpenFOAM's phasePairKey); the written force is minus
+    the force on the first phase.
+    """
+    a, b = (p["name"] for p in case.scene["phases"])
+    s, _ = fines_and_large(case)
+    b = b[:1].upper() + b[1:]
+    return f"{a}And{b}", f"{a}In{b}", (-1.0 if s == a else 1.0)
 
 
 def diagnostic_copy(case: Path, time: float, duration: float, target: Path) -> Path:
@@ -68,6 +91,10 @@ def diagnostic_copy(case: Path, time: float, duration: float, target: Path) -> P
         solver = cd["application"]
     with open(target / f"log.{solver}", "w") as log:
         subprocess.run([solver], cwd=target, stdout=log, stderr=subprocess.STDOUT, check=True)
+    pair, _, _ = pair_names(DrumCase(target))
+    with open(target / "log.postProcess", "w") as log:
+        subprocess.run(["postProcess", "-func", f"grad(pContact.{pair})", "-latestTime"],
+                       cwd=target, stdout=log, stderr=subprocess.STDOUT, check=True)
     return target
 
 
@@ -84,12 +111,25 @@ def terms(case_path: Path) -> dict:
     row: dict = {"time": t}
     slip_along, slip_normal = r.components(u_s - u_l)
     ratio = case.field(f"pPrime.{s}", t) / np.maximum(case.field(f"pPrime.{l}", t), 1e-30)
-    has_force = case.has_field(f"segregationForce.{LIFT}", t)
+    pair, lift, sign = pair_names(case)
+    k = np.maximum(case.field(f"Kvisc.{pair}", t), 1e-30)
+    has_force = case.has_field(f"segregationForce.{lift}", t)
     if has_force:
-        # the written field is minus the force on the fines (the phase system's sign)
-        force = -case.field(f"segregationForce.{LIFT}", t)
+        force = sign * case.field(f"segregationForce.{lift}", t)
         f_along, f_normal = r.components(force)
-        k = np.maximum(case.field(f"Kvisc.{PAIR}", t), 1e-30)
+    rho = {p["name"]: float(p["density"]) for p in case.scene["phases"]}
+    alpha = np.maximum(a_s + a_l, 1e-12)
+    gravity = np.array([0.0, -float(case.scene["gravity"])])
+    buoyancy = ((a_s * a_l / alpha) * (rho[s] - rho[l]))[:, None] * gravity
+    _, b_normal = r.components(buoyancy)
+    _, weight_normal = r.components((a_s * rho[s] + a_l * rho[l])[:, None] * gravity)
+    grad_p = case.field(f"grad(pContact.{pair})", t)[:, :2]
+    _, grad_p_normal = r.components(grad_p)
+    if case.has_field(f"stressFraction.{lift}", t):
+        gap = a_s / alpha - case.field(f"stressFraction.{lift}", t)
+        _, partition_normal = r.components(gap[:, None] * grad_p)
+    else:
+        partition_normal = np.full(len(a_s), math.nan)
     for region in ("layer", "passive"):
         row[f"{region}_cells"] = int(getattr(r, region).sum())
         row[f"{region}_pprime_ratio"] = r.mean(ratio, region)
@@ -99,6 +139,12 @@ def terms(case_path: Path) -> dict:
         row[f"{region}_force_along"] = r.mean(f_along, region) if has_force else math.nan
         row[f"{region}_force_slip_normal_mm_s"] = (
             1e3 * r.mean(f_normal / k, region) if has_force else math.nan)
+        row[f"{region}_contact_support"] = (r.mean(grad_p_normal, region)
+                                            / r.mean(weight_normal, region))
+        row[f"{region}_partition_normal"] = r.mean(partition_normal, region)
+        row[f"{region}_partition_slip_normal_mm_s"] = 1e3 * r.mean(partition_normal / k, region)
+        row[f"{region}_buoyancy_normal"] = r.mean(b_normal, region)
+        row[f"{region}_buoyancy_slip_normal_mm_s"] = 1e3 * r.mean(b_normal / k, region)
     return row
 
 
