@@ -195,6 +195,10 @@ class Scene:
     #: (gammaDot^2 + gammaDot_c^2), so that kinetic sieving, which needs
     #: shear, spares a passive bed that barely shears; 0: everywhere
     segregation_shear_rate: float = 0.0
+    #: what the stress partition acts on: "contact", the contact pressure's
+    #: gradient, or "weight", the pair's weight alpha rho_b g (the
+    #: lithostatic pressure of shallow-flow theory; src/ solidSolidSegregation)
+    segregation_pressure_gradient: str = "contact"
     #: write the solid pair's closure fields (gammaDot, pContact, Kvisc,
     #: stressFraction, segregationForce) at the write times
     closure_diagnostics: bool = False
@@ -511,6 +515,8 @@ def _positive(scene: Scene, *keys: str) -> None:
 
 SOLID_DRAG_MODELS = ("solidSolidSyamlal", "solidSolidEffectiveViscosity")
 STRESS_FRACTIONS = ("none", "volumeFraction", "GrayThornton", "sizeRatioPower")
+#: what the stress partition acts on (segregation_pressure_gradient)
+PARTITION_GRADIENTS = ("contact", "weight")
 
 
 def _validate_segregation(scene: Scene) -> None:
@@ -531,6 +537,9 @@ def _validate_segregation(scene: Scene) -> None:
                          f" got {len(scene.phases)}")
     if segregating and not scene.solid_solid_drag:
         raise SceneError("parameter 'segregation_stress_fraction' needs solid_solid_drag = true")
+    if scene.segregation_pressure_gradient not in PARTITION_GRADIENTS:
+        raise SceneError(f"parameter 'segregation_pressure_gradient' must be one of"
+                         f" {PARTITION_GRADIENTS}, got {scene.segregation_pressure_gradient!r}")
     if not 0.0 <= scene.segregation_b <= 1.0:
         raise SceneError(f"parameter 'segregation_b' must lie in [0, 1], got {scene.segregation_b}")
     for key in ("segregation_kappa", "remixing_coefficient", "solid_drag_cd",

@@ -188,6 +188,12 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "scaled density, mixture theory": (
         DENSE_DRAG | {"solid_drag_cd": 0.2, "segregation_stress_fraction": "volumeFraction",
                       "collisional_pressure": "mixture"}, 2000),
+    # the stress partition acting on the weight, not the contact pressure's
+    # gradient (src/ solidSolidSegregation, pressureGradient weight)
+    "default closures, 5456 cells, weight partition": (
+        {"segregation_pressure_gradient": "weight"}, 5500),
+    "fill 10 %, default closures, weight partition": (
+        {"segregation_pressure_gradient": "weight"}, 5500),
     # the density scenes' c_d fitted to Xiao et al.'s density segregation
     # (scripts/segregation_calibration.py) in place of the size scenes'
     "scaled density, mixture theory, c_d 0.63": (

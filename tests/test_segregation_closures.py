@@ -92,6 +92,26 @@ def test_gray_thornton_stress_fraction(gray_thornton_case):
 
 
 
+def test_partition_of_the_weight(tmp_path):
+    """pressureGradient weight: the force on the fines is (f_s - phi_s) alpha rho_b g.
+
+    Without remixing and the phase pressure's correction the written field
+    (minus the force on the fines) is the partition term alone, ungated.
+    """
+    solids, field = closure_run(tmp_path, "weight", **DENSE, segregation_stress_fraction=
+                                "sizeRatioPower", segregation_kappa=1.3, segregation_shear_rate=0.0,
+                                remixing_coefficient=0.0, segregation_mixture_pressure=False,
+                                segregation_pressure_gradient="weight")
+    small, large = solids
+    alpha = small.alpha + large.alpha
+    phi = small.alpha / alpha
+    f = ref.stress_fraction_size_ratio_power(phi, small.diameter, large.diameter, 1.3)
+    rho_b = phi * small.density + (1 - phi) * large.density
+    force = field(f"segregationForce.{LIFT_PAIR}")
+    _close(force[:, 1], (f - phi) * alpha * rho_b * -9.81, "weight partition, y")
+    assert np.all(force[:, 0] == 0) and np.all(force[:, 2] == 0)
+
+
 def test_a_drum_from_rest_starts_under_the_segregation_force(tmp_path):
     """The scaled drum from rest, 0.01 s, with the partition force ungated.
 

@@ -29,6 +29,7 @@ License
 #include "surfaceInterpolate.H"
 #include "addToRunTimeSelectionTable.H"
 #include "profiling.H"
+#include "uniformDimensionedFields.H"
 
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
 
@@ -39,6 +40,29 @@ namespace liftModels
     defineTypeNameAndDebug(solidSolidSegregation, 0);
     addToRunTimeSelectionTable(liftModel, solidSolidSegregation, dictionary);
 }
+}
+
+
+// * * * * * * * * * * * * * Local Functions * * * * * * * * * * * * * * * //
+
+namespace
+{
+    // pressureGradient: "contact" (the default) or "weight"
+    bool partitionsWeight(const Foam::dictionary& dict, const Foam::phasePair& pair)
+    {
+        const Foam::word gradient
+        (
+            dict.lookupOrDefault<Foam::word>("pressureGradient", "contact")
+        );
+        if (gradient != "contact" && gradient != "weight")
+        {
+            FatalIOErrorInFunction(dict)
+                << "solidSolidSegregation (pair " << pair.name()
+                << "): pressureGradient must be contact or weight, got "
+                << gradient << Foam::exit(Foam::FatalIOError);
+        }
+        return gradient == "weight";
+    }
 }
 
 
@@ -55,6 +79,7 @@ Foam::liftModels::solidSolidSegregation::solidSolidSegregation
     A_(dict.get<scalar>("A")),
     gammaDotSieve_(dict.lookupOrDefault<scalar>("gammaDotSieve", 0)),
     mixturePressure_(dict.lookupOrDefault<Switch>("mixturePressure", true)),
+    partitionWeight_(partitionsWeight(dict, pair)),
     writeFields_(dict.lookupOrDefault<Switch>("writeFields", false))
 {
     if (A_ < 0)
@@ -141,6 +166,11 @@ void Foam::liftModels::solidSolidSegregation::coefficients
         // no gate: not gammaDot^2/gammaDot^2, which is 0/0 in a bed at rest
         a1 = f1 - phi1();
     }
+    if (partitionWeight_)
+    {
+        // the lithostatic gradient alpha rho_b g in place of grad(p)
+        a1.ref() *= alpha*(phi1()*p1.rho() + (1 - phi1())*p2.rho());
+    }
 
     // the pair's volume-weighted diameter (the plain mean without solids)
     const volScalarField w1
@@ -169,6 +199,44 @@ void Foam::liftModels::solidSolidSegregation::coefficients
             fOut(IOobject::groupName("stressFraction", pair_.name()), f1);
         fOut.write();
     }
+}
+
+
+Foam::tmp<Foam::volVectorField>
+Foam::liftModels::solidSolidSegregation::pressureGradient
+(
+    const volScalarField& p
+) const
+{
+    if (!partitionWeight_)
+    {
+        return fvc::grad(p);
+    }
+    const uniformDimensionedVectorField& g =
+        p.mesh().time().lookupObject<uniformDimensionedVectorField>("g");
+    return volVectorField::New
+    (
+        "partitionedGradient",
+        p.mesh(),
+        dimensionedVector(g.name(), g.dimensions(), g.value())
+    );
+}
+
+
+Foam::tmp<Foam::surfaceScalarField>
+Foam::liftModels::solidSolidSegregation::pressureGradientf
+(
+    const volScalarField& p
+) const
+{
+    const fvMesh& mesh = p.mesh();
+    if (!partitionWeight_)
+    {
+        return fvc::snGrad(p)*mesh.magSf();
+    }
+    const uniformDimensionedVectorField& g =
+        mesh.time().lookupObject<uniformDimensionedVectorField>("g");
+    return g & mesh.Sf();
 }
 
 
@@ -211,7 +279,7 @@ Foam::liftModels::solidSolidSegregation::F() const
         volVectorField::New
         (
             IOobject::groupName("segregationForce", pair_.name()),
-            a1()*fvc::grad(p()) + a2()*fvc::grad(phi1())
+            a1()*pressureGradient(p()) + a2()*fvc::grad(phi1())
         )
     );
 
@@ -239,16 +307,14 @@ Foam::liftModels::solidSolidSegregation::Ff() const
         volVectorField Fcell
         (
             IOobject::groupName("segregationForce", pair_.name()),
-            a1()*fvc::grad(p()) + a2()*fvc::grad(phi1())
+            a1()*pressureGradient(p()) + a2()*fvc::grad(phi1())
         );
         Fcell.write();
     }
 
     return
-        (
-            fvc::interpolate(a1())*fvc::snGrad(p())
-          + fvc::interpolate(a2())*fvc::snGrad(phi1())
-        )*magSf;
+        fvc::interpolate(a1())*pressureGradientf(p())
+      + fvc::interpolate(a2())*fvc::snGrad(phi1())*magSf;
 }
 
 

@@ -68,6 +68,14 @@ Description
     p is the mixture's contact pressure (frictional plus every phase's
     kinetic-collisional P_s), gammaDot and dbar the shear rate and the
     volume-weighted diameter of the pair's mean velocity, as in the drag.
+    With pressureGradient weight, term 1 partitions the pair's weight
+    instead, grad(p) -> alpha rho_b g (rho_b = phi_1 rho_1 + phi_2 rho_2):
+    the lithostatic pressure of shallow-flow theory (Gray and Thornton
+    2005), which holds the bed up wherever it is at rest or in steady
+    shear. It differs from the contact pressure's gradient where something
+    else holds the bed up: in the drums' flowing layer the contact pressure
+    holds a small part of the weight (docs/segregation.md, "Why the heavy
+    large grains form the core").
 
     Coefficients (the pair's entry in the lift table of phaseProperties):
         type            solidSolidSegregation;
@@ -77,6 +85,7 @@ Description
         mixturePressure yes;             // term 3 (default yes)
         gammaDotSieve   0;               // term 1 times gammaDot^2/(gammaDot^2
                                          // + gammaDotSieve^2) (default 0)
+        pressureGradient contact;        // or weight: what term 1 partitions
         writeFields     no;              // write f_1 and the force
 
     A = 0.04 is the order of the shear-induced self-diffusion coefficient
@@ -123,6 +132,9 @@ class solidSolidSegregation
         //- Take back the composition part of the solver's phase pressure
         const bool mixturePressure_;
 
+        //- Term 1 partitions the pair's weight, not the contact pressure
+        const bool partitionWeight_;
+
         //- Write f_1 and the force at the write times
         const bool writeFields_;
 
@@ -131,6 +143,7 @@ class solidSolidSegregation
 
         //- The pair's share phi_1 of phase 1 and the force's two
         //  coefficients: minus the force is a1 grad(p) + a2 grad(phi_1)
+        //  (with partitionWeight_, a1 carries alpha rho_b and grad(p) is g)
         void coefficients
         (
             tmp<volScalarField>& phi1,
@@ -138,6 +151,12 @@ class solidSolidSegregation
             tmp<volScalarField>& a1,
             tmp<volScalarField>& a2
         ) const;
+
+        //- Term 1's gradient at the cells: grad(p), or g
+        tmp<volVectorField> pressureGradient(const volScalarField& p) const;
+
+        //- Term 1's gradient normal to the faces, times their area
+        tmp<surfaceScalarField> pressureGradientf(const volScalarField& p) const;
 
 
 public:
