@@ -71,19 +71,22 @@ def scene_values(scene: Scene) -> dict[str, str]:
     return values
 
 
+def common_block(name: str, values: dict[str, str]) -> str:
+    """The block ``common/_blocks/<name>`` of the template, rendered with ``values``."""
+    src = TEMPLATES / "common" / "_blocks" / name
+    return render(src.read_text(), values, src)
+
+
 def outer_residual_control(scene: Scene) -> str:
     """The PIMPLE ``residualControl`` of ``fvSolution``, or a comment where every corrector runs."""
     if scene.outer_residual_tolerance <= 0:
         return "// no residualControl: every outer corrector runs"
-    src = TEMPLATES / "common" / "_blocks" / "residualControl"
-    return render(src.read_text(), {"outer_residual_tolerance": _foam(scene.outer_residual_tolerance)},
-                  src).rstrip("\n")
+    return common_block("residualControl", {
+        "outer_residual_tolerance": _foam(scene.outer_residual_tolerance)}).rstrip("\n")
 
 
 def bed_regions(scene: Scene) -> str:
     """The ``regions`` of ``setFieldsDict``: the initial bed, mixed or layered."""
-    src = TEMPLATES / "common" / "_blocks" / "bedRegion"
-    text = src.read_text()
     r = scene.drum_radius
     if scene.initial_state == "mixed":
         layers = [(0.0, scene.bed_depth, {p.name: scene.alpha_initial * p.fraction
@@ -97,13 +100,13 @@ def bed_regions(scene: Scene) -> str:
     for lo, hi, alphas in layers:
         # depth 0 is the drum's bottom; the lowest box reaches below it
         y_lo = -2 * r if lo == 0.0 else -r + lo
-        blocks.append(render(text, {
+        blocks.append(common_block("bedRegion", {
             "box_min": f"{_foam(-2 * r)} {_foam(y_lo)} -1",
             "box_max": f"{_foam(2 * r)} {_foam(-r + hi)} 1",
             "alpha_air_bed": _foam(1.0 - scene.alpha_initial),
             "region_values": "\n".join(f"            volScalarFieldValue alpha.{n} {_foam(a)}"
                                         for n, a in alphas.items()),
-        }, src))
+        }))
     return "".join(blocks).rstrip("\n")
 
 

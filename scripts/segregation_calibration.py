@@ -32,7 +32,10 @@ depth gives
 which depends on d_s/z: the closures' flux falls as 1/z with depth, the DEM
 fits' does not, so c_d is a fit at one depth, not a material constant. Where
 G and S have opposite signs the closures move the fines the other way from
-the DEM fits at every c_d: no fit (NaN, said in the table).
+the DEM fits at every c_d: no fit (NaN, said in the table). ``beta_c`` is the
+share of the weight the contact pressure must hold for the fines to sink
+(``critical_support``; in the drums' flowing layer it holds much less,
+``scripts/segregation_terms.py``).
 
     python scripts/segregation_calibration.py [--depth 0.0066] [--kappa 1] [--mu 0.727]
         [-o docs/results/segregation_calibration.csv]
@@ -73,6 +76,24 @@ def force_gap(grains: Grains, phi: float, kappa: float) -> float:
     return (phi * grains.rho_s - f_s * rho_b) / rho_b
 
 
+def critical_support(grains: Grains, phi: float, kappa: float) -> float:
+    """The share beta of the weight the contact pressure must hold for the fines to sink.
+
+    With beta of it partitioned (stress fraction ``beta f_s + (1 - beta)
+    phi_s``) and the rest held in proportion to volume, G(beta) = 0 at
+    ``beta = (phi_s rho_s - phi_s rho_b) / ((f_s - phi_s) rho_b)``: 0 where
+    the fines are not lighter than the mixture (they sink at any beta), and
+    above 1 where they rise even at beta = 1.
+    """
+    rho_b = phi * grains.rho_s + (1 - phi) * grains.rho_l
+    f_s = stress_fraction(phi, grains.size_ratio, kappa)
+    if grains.rho_s >= rho_b:
+        return 0.0
+    if f_s >= phi:
+        return math.inf
+    return phi * (grains.rho_s - rho_b) / ((f_s - phi) * rho_b)
+
+
 def fitted_cd(grains: Grains, *, depth: float, kappa: float, mu: float,
               phi: float = 0.5) -> float:
     """c_d at which the closures' flux equals the DEM fits' at ``depth`` [m]; NaN if they disagree in sign."""
@@ -99,16 +120,18 @@ def main(argv: list[str] | None = None) -> int:
         rows.append({"grains": name, "d_s_um": d_s * 1e6, "d_l_um": d_l * 1e6,
                      "rho_s": rho_s, "rho_l": rho_l, "size_ratio": grains.size_ratio,
                      "force_gap": force_gap(grains, 0.5, args.kappa),
+                     "critical_support": critical_support(grains, 0.5, args.kappa),
                      "S_um": segregation_length(grains) * 1e6,
                      "fitted_cd": fitted_cd(grains, depth=args.depth, kappa=args.kappa,
                                             mu=args.mu)})
     print(f"depth {args.depth} m, kappa {args.kappa}, mu {args.mu:.3f}")
-    print("| grains | d_s [um] | d_l [um] | rho_s [kg/m3] | rho_l [kg/m3] | R | G | S [um]"
-          " | fitted c_d |\n|---|---|---|---|---|---|---|---|---|")
+    print("| grains | d_s [um] | d_l [um] | rho_s [kg/m3] | rho_l [kg/m3] | R | G | beta_c | S [um]"
+          " | fitted c_d |\n|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         cd = "no fit (opposite signs)" if math.isnan(r["fitted_cd"]) else f"{r['fitted_cd']:.3g}"
         print(f"| {r['grains']} | {r['d_s_um']:.0f} | {r['d_l_um']:.0f} | {r['rho_s']:.0f}"
               f" | {r['rho_l']:.0f} | {r['size_ratio']:.2f} | {r['force_gap']:+.3f}"
+              f" | {r['critical_support']:.2f}"
               f" | {r['S_um']:+.1f} | {cd} |")
     if args.output:
         with open(args.output, "w", newline="") as fh:

@@ -126,7 +126,10 @@ def terms(case_path: Path) -> dict:
     grad_p = case.field(f"grad(pContact.{pair})", t)[:, :2]
     _, grad_p_normal = r.components(grad_p)
     if case.has_field(f"stressFraction.{lift}", t):
-        gap = a_s / alpha - case.field(f"stressFraction.{lift}", t)
+        # (phi_1 - f_1) grad(p) on the pair's first phase; on the fines with the force's sign
+        first = case.scene["phases"][0]["name"]
+        phi_1 = case.field(f"alpha.{first}", t) / alpha
+        gap = -sign * (phi_1 - case.field(f"stressFraction.{lift}", t))
         _, partition_normal = r.components(gap[:, None] * grad_p)
     else:
         partition_normal = np.full(len(a_s), math.nan)

@@ -63,3 +63,15 @@ def test_opposite_signs_give_no_fit():
     grains = Grains(0.5e-3, 1e-3, 800.0, 2000.0)
     assert cal.force_gap(grains, 0.5, 1.0) < 0 < segregation_length(grains)
     assert math.isnan(cal.fitted_cd(grains, depth=DEPTH, kappa=1.0, mu=MU))
+
+
+def test_at_the_critical_support_the_push_vanishes():
+    """The fill scenes' grains: with beta_c of the weight partitioned, G = 0; equal densities: 0."""
+    grains = Grains(175e-6, 1000e-6, 1760.0, 3000.0)
+    beta = cal.critical_support(grains, 0.5, 1.0)
+    f_s = cal.stress_fraction(0.5, grains.size_ratio, 1.0)
+    rho_b = 0.5 * (1760.0 + 3000.0)
+    f_beta = beta * f_s + (1 - beta) * 0.5
+    assert 0 < beta < 1
+    assert 0.5 * 1760.0 - f_beta * rho_b == pytest.approx(0.0, abs=1e-9)
+    assert cal.critical_support(Grains(175e-6, 1000e-6, 1760.0, 1760.0), 0.5, 1.0) == 0.0
