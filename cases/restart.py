@@ -9,8 +9,8 @@ than one sitting on a machine has would start over in every clone.
 - the case's own files (``Allrun``, ``Allclean``, ``scene.json``,
   ``drum.geo``, ``system/``, ``constant/`` with the mesh, ``0.orig/``, ``0/``);
 - its newest complete written time, whole: the run resumes from it;
-- ``postProcessing/`` (run status, ``indices.csv``, ``bed.csv``, brought up
-  to date with every time on disk first): the reports keep the rows of the
+- ``postProcessing/`` (run status, ``indices.csv``, ``bed.csv``, ``core.csv``
+  of two solids, brought up to date with every time on disk first): the reports keep the rows of the
   times the archive leaves out
   (:func:`postprocess.io.rows_not_on_disk`), so the index series, the
   steady-state test and the summaries go on from where they were;
@@ -54,12 +54,15 @@ def _newest_complete(case: Path) -> Path | None:
 
 
 def _update_reports(case: Path) -> None:
-    """Measure every time on disk into ``bed.csv`` and ``indices.csv`` before most are left out.
+    """Measure every time on disk into ``bed.csv``, ``indices.csv`` and ``core.csv`` before most are left out.
 
     A run stopped before its Allrun reached the reports (or its first
-    steady-state check) has no tables yet.
+    steady-state check) has no tables yet; the core series (two solids) is
+    not one of Allrun's reports, and without it a resumed run's index would
+    start at the archive's oldest time.
     """
     from postprocess.bed import BedError
+    from postprocess.core import core_report
     from postprocess.io import CaseError
     from postprocess.mixing import mixing_report
     from postprocess.report import report
@@ -68,10 +71,11 @@ def _update_reports(case: Path) -> None:
         report(case, maps=False)
     except (BedError, CaseError) as err:
         raise RestartError(f"{case}: its bed cannot be measured ({err})") from err
-    try:
-        mixing_report(case)
-    except CaseError:           # one solid: no mixing indices
-        pass
+    for measure in (mixing_report, core_report):
+        try:
+            measure(case)
+        except CaseError:       # one solid: no mixing indices, no core
+            pass
 
 
 def _no_images(member: tarfile.TarInfo) -> tarfile.TarInfo | None:

@@ -124,8 +124,11 @@ MULTIFLUID = [
     ("multi-fluid, default closures, the grains' mu(I)",
      "run/segregation_study/calibrated_drum__default_closures", "scaled_size"),
     # the density scenes' default: the size scenes' closures, which at one
-    # diameter are the mixture-theory variant
+    # diameter are the mixture-theory variant, at their grains' fitted c_d
+    # (0.63), and at the scaled size drum's (0.2)
     ("multi-fluid, default closures",
+     "run/segregation_study/scaled_density__mixture_theory__c_d_0_63", "scaled_density"),
+    ("multi-fluid, default closures, c_d 0.2",
      "run/segregation_study/scaled_density__mixture_theory", "scaled_density"),
     ("multi-fluid, former closures (hindrance lock)",
      "run/segregation_study/scaled_density__former_closures", "scaled_density"),

@@ -58,7 +58,7 @@ from cases.restart import restore_or_start_over
 from cases.run import run_case, written_times
 from cases.scene import load_scene
 from cases.study import Study, add_arguments
-from postprocess.io import CaseError, DrumCase, run_status
+from postprocess.io import CaseError, DrumCase, on_grid, run_status
 from postprocess.tables import markdown_table, read_table
 
 SCENE = "size"
@@ -255,6 +255,12 @@ def archive(name: str, case: Path) -> None:
         print(said, flush=True)
 
 
+def series_gaps(times: np.ndarray, interval: float) -> int:
+    """How many regular writes (every ``interval`` [s]) from 0 to the last of ``times`` it misses."""
+    regular = {round(t / interval) for t in times if on_grid(t, interval)}
+    return math.floor(times[-1] / interval + 1e-6) + 1 - len(regular) if len(times) else 0
+
+
 def measure_variant(name: str, case: Path, early: float) -> dict:
     """The measures of the module docstring, for one finished (or stopped) case."""
     from postprocess.core import core_map, core_report, core_series, read_core
@@ -271,8 +277,17 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
     rows = read_core(case)
     # a time without a bed (its row names the error) has no index: NaN
     t, ri = core_series(rows, "radial_index_centroid")
-    fit = fit_relaxation(t / period, ri)
-    smooth = fit_relaxation(t / period, ri, smooth_over=SMOOTH_REV)
+    gaps = series_gaps(t, float(c.scene["write_interval"]))
+    if gaps:
+        # a case resumed from an archive packed without its core series: the
+        # early times are gone, so the first revolution and the fits are not measured
+        print(f"{name}: the core series misses {gaps} written times; no first-revolution"
+              " index and no tau", flush=True)
+        ri_early = np.where(t <= t[-1] - period + 1e-9, math.nan, ri)
+    else:
+        ri_early = ri
+    fit = fit_relaxation(t / period, ri_early)
+    smooth = fit_relaxation(t / period, ri_early, smooth_over=SMOOTH_REV)
     last = t >= t[-1] - period + 1e-9
     first = int(np.argmax(t >= early - 1e-9)) if np.any(t >= early - 1e-9) else -1
     mixing_report(c)
@@ -287,8 +302,8 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
     row = {"variant": name, "overrides": json.dumps(VARIANTS[name][0]),
            "cells": c.mesh.n_cells, "status": status["status"],
            "sim_time_s": status["sim_time"], "revolutions": t[-1] / period,
-           f"ri_at_{early:g}s": ri[first] if first >= 0 else math.nan,
-           "ri_first_rev": float(np.nanmean(ri[(t > 0) & (t <= period + 1e-9)])),
+           f"ri_at_{early:g}s": ri_early[first] if first >= 0 else math.nan,
+           "ri_first_rev": float(np.nanmean(ri_early[(t > 0) & (t <= period + 1e-9)])),
            "ri_last_rev": float(np.nanmean(ri[last])),
            "c_inner_last_rev": float(np.nanmean([float(r.get("c_inner_centroid", math.nan))
                                                  for r, k in zip(rows, last) if k])),

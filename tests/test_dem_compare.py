@@ -134,10 +134,13 @@ def test_a_model_argument_names_its_scene_from_its_folder(tmp_path):
         parse_model(f"x={tmp_path / 'fill15'}")
 
 
-def test_a_checkout_without_the_dem_cases_keeps_the_table(tmp_path):
-    """No DEM case on disk: every scene's rows stay as they were measured."""
+def test_a_checkout_without_the_dem_cases_keeps_the_table(tmp_path, monkeypatch):
+    """No DEM case on disk and no archive of its fields: every scene's rows stay as they were."""
+    import dem_study
     from dem_compare import RESULTS, main
     from postprocess.tables import read_table
+
+    monkeypatch.setattr(dem_study, "ARCHIVE", tmp_path / "no archives")
 
     table = tmp_path / "dem_compare.csv"
     shutil.copy(RESULTS / "dem_compare.csv", table)

@@ -75,3 +75,18 @@ def test_at_the_critical_support_the_push_vanishes():
     assert 0 < beta < 1
     assert 0.5 * 1760.0 - f_beta * rho_b == pytest.approx(0.0, abs=1e-9)
     assert cal.critical_support(Grains(175e-6, 1000e-6, 1760.0, 1760.0), 0.5, 1.0) == 0.0
+
+
+@pytest.mark.parametrize("scene_name, pair", [("size", "size scene"), ("scaled_size", "scaled drum"),
+                                              ("density", "density scene"),
+                                              ("scaled_density", "scaled density")])
+def test_the_scene_table_runs_each_scene_at_its_grains_fit(scene_name, pair):
+    """The scenes' c_d is their grains' fit to two figures (the fill scenes keep the size scene's)."""
+    from cases.scene import load_scene
+
+    name, d_s, d_l, rho_s, rho_l = next(p for p in cal.GRAIN_PAIRS if p[0] == pair)
+    scene = load_scene(scene_name)
+    light, heavy = sorted(scene.phases, key=lambda p: (p.diameter, p.density))
+    assert (light.diameter, heavy.diameter, light.density, heavy.density) == (d_s, d_l, rho_s, rho_l)
+    fit = cal.fitted_cd(Grains(d_s, d_l, rho_s, rho_l), depth=DEPTH, kappa=KAPPA, mu=MU)
+    assert scene.solid_drag_cd == pytest.approx(fit, rel=0.1)

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import math
 import shutil
+import tarfile
 from pathlib import Path
 
 import pytest
@@ -55,7 +57,8 @@ def test_a_variant_is_packed_and_another_checkout_runs_it_on(tmp_path, monkeypat
     here, there = tmp_path / "here", tmp_path / "there"
     assert study.main([*common, "--revolutions", "0.005", "--workdir", str(here)]) == 0
     packed = tmp_path / "figures" / "default_closures.tar.xz"
-    assert packed.exists()
+    with tarfile.open(packed) as tar:   # the core series goes with it
+        assert "postProcessing/core.csv" in tar.getnames()
     # elsewhere, asked for twice the revolutions: restored, then run on
     assert study.main([*common, "--revolutions", "0.01", "--workdir", str(there)]) == 0
     assert "default_closures: restored from" in capsys.readouterr().out
@@ -64,3 +67,14 @@ def test_a_variant_is_packed_and_another_checkout_runs_it_on(tmp_path, monkeypat
     assert times == pytest.approx([0.0, 0.15, 0.3])     # the archived time, then on
     row = next(r for r in study.read_table(table) if r["variant"] == "default closures")
     assert float(row["revolutions"]) == pytest.approx(0.01)
+    assert math.isfinite(float(row["ri_first_rev"]))
+
+
+def test_a_core_series_with_missing_writes_is_told():
+    """Writes every 0.5 s to 12.685 s (a stop off the grid): 26 regular ones."""
+    import numpy as np
+
+    whole = np.append(np.arange(0, 12.51, 0.5), 12.685)
+    assert study.series_gaps(whole, 0.5) == 0
+    resumed = np.concatenate([[0.0], whole[whole >= 5.5]])      # an archive's last revolution
+    assert study.series_gaps(resumed, 0.5) == 10
