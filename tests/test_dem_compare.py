@@ -169,3 +169,16 @@ def test_a_dem_case_not_on_disk_is_measured_from_its_fields_archive(cases, measu
         assert np.allclose(again.series(key), measured["reference"].series(key), equal_nan=True)
     # a case on disk is used as it is
     assert dem_case_or_archive(cases["reference"], tmp_path / "work") == cases["reference"]
+
+
+def test_a_call_for_one_dem_scene_keeps_the_other_s_row():
+    """dem_study.py SCENE (or a checkout without a case) replaces that row alone, in place."""
+    from dem_study import merged_rows
+
+    kept = [{"scene": "scaled_size_dem", "lacey": "0.695"},
+            {"scene": "scaled_density_dem", "lacey": "0.800"}]
+    rows = merged_rows(kept, {"scaled_density_dem": {"scene": "scaled_density_dem",
+                                                     "lacey": "0.884"}})
+    assert rows == [kept[0], {"scene": "scaled_density_dem", "lacey": "0.884"}]
+    new = merged_rows([], {"a_dem": {"scene": "a_dem"}})
+    assert new == [{"scene": "a_dem"}]
