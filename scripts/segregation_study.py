@@ -155,7 +155,8 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     # meshes, and the scaled drum's sensitivity to the stress fraction's kappa
     "default closures": ({}, None),
     "default closures, 5456 cells": ({}, 5500),
-    "default closures, 21824 cells": ({}, 22000),
+    # on both cores: two ranks pay off best at this size (benchmarks.md)
+    "default closures, 21824 cells": ({"n_procs": 2}, 22000),
     # one PIMPLE outer corrector instead of 3 (issue 25's outer-loop lever)
     "default closures, 5456 cells, 1 outer corrector": ({"n_outer_correctors": 1}, 5500),
     # the same with the drag's implicit elimination between the phases: with
@@ -194,6 +195,9 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
         {"segregation_pressure_gradient": "weight"}, 5500),
     "fill 10 %, default closures, weight partition": (
         {"segregation_pressure_gradient": "weight"}, 5500),
+    # the same on the scaled drum, whose DEM reference judges it
+    "scaled drum, default closures, weight partition": (
+        {"segregation_pressure_gradient": "weight"}, 2000),
     # the density scenes' c_d fitted to Xiao et al.'s density segregation
     # (scripts/segregation_calibration.py) in place of the size scenes'
     "scaled density, mixture theory, c_d 0.63": (
