@@ -195,6 +195,10 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
         {"segregation_pressure_gradient": "weight"}, 5500),
     "fill 10 %, default closures, weight partition": (
         {"segregation_pressure_gradient": "weight"}, 5500),
+    "fill 15 %, default closures, weight partition": (
+        {"segregation_pressure_gradient": "weight"}, 5500),
+    "fill 20 %, default closures, weight partition": (
+        {"segregation_pressure_gradient": "weight"}, 5500),
     # the same on the scaled drum, whose DEM reference judges it
     "scaled drum, default closures, weight partition": (
         {"segregation_pressure_gradient": "weight"}, 2000),
