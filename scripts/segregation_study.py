@@ -294,8 +294,10 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
         ri_early = np.where(t <= t[-1] - period + 1e-9, math.nan, ri)
     else:
         ri_early = ri
-    fit = fit_relaxation(t / period, ri_early)
-    smooth = fit_relaxation(t / period, ri_early, smooth_over=SMOOTH_REV)
+    # no fit of a series whose start is gone
+    ri_fit = np.full_like(ri, math.nan) if gaps else ri
+    fit = fit_relaxation(t / period, ri_fit)
+    smooth = fit_relaxation(t / period, ri_fit, smooth_over=SMOOTH_REV)
     last = t >= t[-1] - period + 1e-9
     first = int(np.argmax(t >= early - 1e-9)) if np.any(t >= early - 1e-9) else -1
     mixing_report(c)

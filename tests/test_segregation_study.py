@@ -78,3 +78,21 @@ def test_a_core_series_with_missing_writes_is_told():
     assert study.series_gaps(whole, 0.5) == 0
     resumed = np.concatenate([[0.0], whole[whole >= 5.5]])      # an archive's last revolution
     assert study.series_gaps(resumed, 0.5) == 10
+
+
+def test_a_run_restored_without_its_core_series_reports_no_first_revolution(tmp_path, monkeypatch):
+    """An archive packed before the core series went with it (kappa 2): its last revolution only."""
+    from cases.restart import restore
+
+    monkeypatch.setattr(study, "FIGURES", tmp_path / "figures")
+    name = "scaled drum, default closures, kappa 2"
+    case = tmp_path / "case"
+    restore(ROOT / "docs" / "results" / "segregation" / "scaled_drum__default_closures__kappa_2.tar.xz",
+            case)
+    assert not (case / "postProcessing" / "core.csv").exists()
+    row = study.measure_variant(name, case, 4.0)
+    kept = next(r for r in study.read_table(TABLE) if r["variant"] == name)
+    assert math.isnan(row["ri_first_rev"]) and math.isnan(row["tau_rev"])
+    assert math.isnan(row["tau_smoothed_rev"])
+    # the last revolution is all there: as measured with every time on disk
+    assert row["ri_last_rev"] == pytest.approx(float(kept["ri_last_rev"]), abs=1e-3)
