@@ -24,7 +24,8 @@ every case runs in CI (tests/test_stability.py).
 Usage::
 
     python scripts/stability.py [--sim-time 0.3 | --revolutions 2] [--only NAME ...]
-        [--cells 1400] [-o docs/results/stability.csv] [--workdir run/stability]
+        [--cells 1400] [--set KEY=VALUE ...] [-o docs/results/stability.csv]
+        [--workdir run/stability]
 """
 
 from __future__ import annotations
@@ -38,8 +39,9 @@ from pathlib import Path
 
 import numpy as np
 
+from cases.generate import parse_overrides
 from cases.run import run_case
-from cases.scene import load_scene
+from cases.scene import SceneError, load_scene
 from cases.study import Study, add_arguments, markdown as study_markdown
 from cases.variants import case_folder, prepare_case, select
 from postprocess.tables import format_row, read_table, write_table
@@ -149,20 +151,23 @@ def healthy(health: dict) -> bool:
 
 
 def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
-                  write_interval: float | None = None, mesh_from: Path | None = None) -> dict:
+                  write_interval: float | None = None, mesh_from: Path | None = None,
+                  common: dict | None = None) -> dict:
     """Generate, mesh, run and check one hard case.
 
     ``mesh_from``: a meshed case whose mesh is reused when it has the hard
     case's cell count (the initial fields are still set per case).
+    ``common``: overrides of every case (``--set``), under the case's own.
     """
-    overrides = {"cells": cells, **HARD_CASES[name]}
+    own = {**(common or {}), **HARD_CASES[name]}
+    overrides = {"cells": cells, **own}
     base = overrides.pop("scene", "monodisperse")
     scene = load_scene(base, end_time=sim_time,
                        write_interval=write_interval or sim_time / 3, **overrides)
     case = prepare_case(scene, case_folder(workdir, name), mesh_from)
     rc = run_case(case, end_time=sim_time, progress_every=600, out=io.StringIO())
     status = run_status(case)
-    row = {"case": name, "overrides": json.dumps(HARD_CASES[name]),
+    row = {"case": name, "overrides": json.dumps(own),
            "status": status["status"], "message": status["message"] if rc else "",
            "sim_time_s": status["sim_time"], "wall_s": round(status["wall_seconds_total"], 1)}
     row.update(check(case))
@@ -220,6 +225,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--cells", type=int, default=1400,
                         help="target cell count of every case (a case's own 'cells' wins)")
     add_arguments(parser)   # --only, -o, --workdir (with it, cases in --output are not rerun)
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="a scene parameter (JSON value) for every case, under the case's"
+                             " own, e.g. --set 'segregation_pressure_gradient=\"weight\"'")
     parser.add_argument("--recheck", action="store_true",
                         help="run nothing: check the cases of --workdir again (after a change"
                              " to the checks) and rewrite their rows of --output")
@@ -239,13 +247,21 @@ def main(argv: list[str] | None = None) -> int:
         select(args.only, [r["case"] for r in read_table(args.output)], "hard case")
         return recheck(args.output, args.workdir, args.only or [])
     names = STUDY.select(args.only)
+    try:
+        common = parse_overrides(args.set)
+        for name in names:      # a bad parameter stops here, before any case runs
+            own = {"cells": args.cells, **common, **HARD_CASES[name]}
+            load_scene(own.pop("scene", "monodisperse"), **own)
+    except SceneError as err:
+        parser.error(f"--set: {err}")
     # an interrupted case resumes; finished and diverged ones are results
     done = STUDY.results(args.output) if args.workdir else {}
 
     def run_one(name: str, workdir: Path, _mesh_from: Path | None) -> tuple[dict, Path]:
         rpm = HARD_CASES[name].get("rpm", 2.0)
         sim = args.revolutions * 60.0 / rpm if args.revolutions else args.sim_time
-        return run_hard_case(name, sim, workdir, cells=args.cells), STUDY.case(workdir, name)
+        return (run_hard_case(name, sim, workdir, cells=args.cells, common=common),
+                STUDY.case(workdir, name))
 
     with STUDY.workdir(args.workdir) as workdir:
         rows, stopped = STUDY.run(names, workdir, run_one, output=args.output, done=done)

@@ -62,7 +62,7 @@ def test_a_rerun_resumes_interrupted_cases_and_skips_the_others(tmp_path, monkey
                        "healthy": "True"}])
     ran = []
 
-    def fake_run(name, sim_time, workdir, cells=1400):
+    def fake_run(name, sim_time, workdir, cells=1400, common=None):
         ran.append(name)
         return {"case": name, "status": "finished", "healthy": True}
 
@@ -91,3 +91,26 @@ def test_the_readme_table_is_printed_from_the_csv(tmp_path, capsys):
     lines = capsys.readouterr().out.splitlines()
     assert lines[2] == "| 10 rpm | finished | 12 | 0.550 | 1.6e-06 | 0.125 | 0 | False |"
     assert lines[3].startswith("| bidisperse: size ratio 10 | diverged at 15.08 s | 15.08 |")
+
+
+def test_set_applies_a_parameter_to_every_case_and_refuses_a_bad_one(tmp_path, capsys):
+    """--set: the hard cases under a variant's closures (the weight partition), a short run."""
+    import json
+
+    import stability
+    from postprocess.tables import read_table
+
+    out, work = tmp_path / "t.csv", tmp_path / "w"
+    weight = 'segregation_pressure_gradient="weight"'
+    assert stability.main(["--sim-time", "0.02", "--cells", "700", "--only", "bidisperse: 10 rpm",
+                           "--set", weight, "--workdir", str(work), "-o", str(out)]) == 0
+    row = read_table(out)[0]
+    assert json.loads(row["overrides"]) == {"segregation_pressure_gradient": "weight",
+                                            "scene": "size", "rpm": 10.0}
+    scene = json.loads((work / "bidisperse__10_rpm" / "scene.json").read_text())
+    assert scene["segregation_pressure_gradient"] == "weight"
+    with pytest.raises(SystemExit):
+        stability.main(["--only", "bidisperse: 10 rpm", "--set",
+                        'segregation_pressure_gradient="wieght"', "-o", str(tmp_path / "u.csv")])
+    assert "segregation_pressure_gradient" in capsys.readouterr().err
+    assert not (tmp_path / "u.csv").exists()
