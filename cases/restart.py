@@ -10,8 +10,8 @@ than one sitting on a machine has would start over in every clone.
   ``drum.geo``, ``system/``, ``constant/`` with the mesh, ``0.orig/``, ``0/``);
 - its newest complete written time, whole: the run resumes from it;
 - ``postProcessing/`` (run status, ``indices.csv``, ``bed.csv``, ``core.csv``
-  of two solids, brought up to date with every time on disk first): the reports keep the rows of the
-  times the archive leaves out
+  of two solids, brought up to date with every time on disk first): the
+  reports keep the rows of the times the archive leaves out
   (:func:`postprocess.io.rows_not_on_disk`), so the index series, the
   steady-state test and the summaries go on from where they were;
 - ``log.drum-case``, the progress so far.
@@ -164,6 +164,23 @@ def restore(archive: Path, case: Path) -> float:
         tar.extractall(case)
     times = [t for t in written_times(case) if t > 0]
     return times[-1] if times else 0.0
+
+
+def on_disk_or_restored(case: Path, archive: Path, workdir: Path) -> Path:
+    """``case`` when it is on disk, else ``archive`` restored (once) into ``workdir/<case name>``.
+
+    For measuring a run another checkout made: a restored copy found in
+    ``workdir`` is used as it is. Without either, ``case`` itself (the
+    caller says it is missing).
+    """
+    case = Path(case)
+    if (case / "scene.json").exists() or not Path(archive).exists():
+        return case
+    restored = Path(workdir) / case.name
+    if not (restored / "scene.json").exists():
+        print(f"{case.name}: not on disk; restored from {archive}", flush=True)
+        restore(archive, restored)
+    return restored
 
 
 def scene_changes(archive: Path, scene: Scene, ignore: tuple[str, ...] = ()) -> list[str]:

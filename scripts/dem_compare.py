@@ -471,18 +471,11 @@ def dem_case_or_archive(case: Path, workdir: Path) -> Path:
     measures that (restored once into ``workdir/<case>``). Without either,
     ``case`` itself (reported as missing).
     """
-    from cases.restart import restore
+    from cases.restart import on_disk_or_restored
 
     from dem_study import ARCHIVE, FIELDS
 
-    packed = ARCHIVE / case.name / FIELDS
-    if (case / "scene.json").exists() or not packed.exists():
-        return case
-    restored = workdir / case.name
-    if not (restored / "scene.json").exists():
-        print(f"{case.name}: not on disk; its fields restored from {_rel(packed)}", flush=True)
-        restore(packed, restored)
-    return restored
+    return on_disk_or_restored(case, ARCHIVE / case.name / FIELDS, workdir)
 
 
 # -------------------------------------------------------------------- main

@@ -42,7 +42,7 @@ sys.path.insert(0, str(ROOT))
 
 from cases.dem import dem_steps, describe, wall_grains  # noqa: E402
 from cases.scene import dem_grain_counts, dem_slab_depth, load_scene  # noqa: E402
-from postprocess.tables import read_table, write_table  # noqa: E402
+from postprocess.tables import merge_table, read_table  # noqa: E402
 
 SCENES = ("scaled_size_dem", "scaled_density_dem")
 TABLE = ROOT / "docs" / "results" / "dem_study.csv"
@@ -285,26 +285,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name}: {describe(load_scene(name))}", flush=True)
         if not args.table_only:
             archive(run_scene(name, run=not args.no_run, end_time=args.end_time))  # one at a time
-    measured = {n: row_of(n) for n in args.scenes if (ROOT / "cases" / n / "scene.json").exists()}
-    rows = merged_rows(read_table(TABLE) if TABLE.exists() else [], measured)
-    if not rows:
+    measured = [row_of(n) for n in args.scenes if (ROOT / "cases" / n / "scene.json").exists()]
+    if not measured and not TABLE.exists():
         print("no DEM case on disk and no table: nothing to tabulate", file=sys.stderr)
         return 1
-    write_table(TABLE, rows)
+    # a call for one scene, or a checkout without the other's case, keeps its row
+    rows = read_table(merge_table(TABLE, measured, "scene"))
     print(markdown(rows))
     print(f"-> {TABLE.relative_to(ROOT)}")
     return 0
-
-
-def merged_rows(kept: list[dict[str, str]], measured: dict[str, dict[str, str]]
-                ) -> list[dict[str, str]]:
-    """The table's rows: ``measured`` in place of a scene's kept row, the others kept as they were.
-
-    A call for one scene, or in a checkout without the other's case, keeps
-    the other scene's row (its case may be gone; its measures are not).
-    """
-    rows = [measured.pop(r["scene"], r) for r in kept]
-    return rows + list(measured.values())
 
 
 if __name__ == "__main__":

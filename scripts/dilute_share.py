@@ -26,14 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
-from cases.restart import restore
+from cases.restart import on_disk_or_restored
 from cases.variants import case_folder
 from postprocess.core import fines_and_large, fraction_window
 from postprocess.io import DrumCase
 from postprocess.tables import merge_table
-
-ROOT = Path(__file__).resolve().parent.parent
-ARCHIVES = ROOT / "docs" / "results" / "segregation"
+from segregation_study import archive_of
 
 
 def dilute_share(alphas: dict[str, np.ndarray], volumes: np.ndarray, threshold: float
@@ -60,15 +58,10 @@ def dilute_share(alphas: dict[str, np.ndarray], volumes: np.ndarray, threshold: 
 def case_of(name: str, study_workdir: Path, workdir: Path) -> Path:
     """The variant's case on disk, or restored from its archive; a clear error without either."""
     case = case_folder(study_workdir, name)
-    if (case / "scene.json").exists():
-        return case
-    archive = ARCHIVES / f"{case.name}.tar.xz"
-    restored = workdir / case.name
-    if not (restored / "scene.json").exists():
-        if not archive.exists():
-            raise SystemExit(f"{name}: no case {case} and no archive {archive}")
-        restore(archive, restored)
-    return restored
+    found = on_disk_or_restored(case, archive_of(case), workdir)
+    if not (found / "scene.json").exists():
+        raise SystemExit(f"{name}: no case {case} and no archive {archive_of(case)}")
+    return found
 
 
 def measure(case_path: Path, thresholds: list[float]) -> dict[str, float]:

@@ -69,10 +69,15 @@ def stress_fraction(phi: float, size_ratio: float, kappa: float) -> float:
     return phi / (phi + size_ratio**kappa * (1 - phi))
 
 
+def mixture(grains: Grains, phi: float, kappa: float) -> tuple[float, float]:
+    """The mixture's density rho_b and the fines' stress fraction f_s at fines' share ``phi``."""
+    return (phi * grains.rho_s + (1 - phi) * grains.rho_l,
+            stress_fraction(phi, grains.size_ratio, kappa))
+
+
 def force_gap(grains: Grains, phi: float, kappa: float) -> float:
     """G = (phi_s rho_s - f_s rho_b) / rho_b: the fines' net push into the bed, over alpha rho_b g."""
-    rho_b = phi * grains.rho_s + (1 - phi) * grains.rho_l
-    f_s = stress_fraction(phi, grains.size_ratio, kappa)
+    rho_b, f_s = mixture(grains, phi, kappa)
     return (phi * grains.rho_s - f_s * rho_b) / rho_b
 
 
@@ -85,8 +90,7 @@ def critical_support(grains: Grains, phi: float, kappa: float) -> float:
     the fines are not lighter than the mixture (they sink at any beta), and
     above 1 where they rise even at beta = 1.
     """
-    rho_b = phi * grains.rho_s + (1 - phi) * grains.rho_l
-    f_s = stress_fraction(phi, grains.size_ratio, kappa)
+    rho_b, f_s = mixture(grains, phi, kappa)
     if grains.rho_s >= rho_b:
         return 0.0
     if f_s >= phi:

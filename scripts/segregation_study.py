@@ -285,20 +285,17 @@ def measure_variant(name: str, case: Path, early: float) -> dict:
     rows = read_core(case)
     # a time without a bed (its row names the error) has no index: NaN
     t, ri = core_series(rows, "radial_index_centroid")
+    last = t >= t[-1] - period + 1e-9
+    # a case resumed from an archive packed without its core series: its
+    # early times are gone, so only its last revolution is measured (no fit)
     gaps = series_gaps(t, float(c.scene["write_interval"]))
     if gaps:
-        # a case resumed from an archive packed without its core series: the
-        # early times are gone, so the first revolution and the fits are not measured
         print(f"{name}: the core series misses {gaps} written times; no first-revolution"
               " index and no tau", flush=True)
-        ri_early = np.where(t <= t[-1] - period + 1e-9, math.nan, ri)
-    else:
-        ri_early = ri
-    # no fit of a series whose start is gone
+    ri_early = np.where(last, ri, math.nan) if gaps else ri
     ri_fit = np.full_like(ri, math.nan) if gaps else ri
     fit = fit_relaxation(t / period, ri_fit)
     smooth = fit_relaxation(t / period, ri_fit, smooth_over=SMOOTH_REV)
-    last = t >= t[-1] - period + 1e-9
     first = int(np.argmax(t >= early - 1e-9)) if np.any(t >= early - 1e-9) else -1
     mixing_report(c)
     lacey = window_means(case, t[-1] - period)["lacey"]

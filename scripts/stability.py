@@ -41,7 +41,7 @@ import numpy as np
 
 from cases.generate import parse_overrides
 from cases.run import run_case
-from cases.scene import SceneError, load_scene
+from cases.scene import Scene, SceneError, load_scene
 from cases.study import Study, add_arguments, markdown as study_markdown
 from cases.variants import case_folder, prepare_case, select
 from postprocess.tables import format_row, read_table, write_table
@@ -150,6 +150,20 @@ def healthy(health: dict) -> bool:
             and health["theta_ok"])
 
 
+def hard_case_scene(name: str, cells: int, common: dict | None = None, **extra
+                    ) -> tuple[dict, Scene]:
+    """A hard case's own overrides (``common`` under the case's) and its scene, with ``extra`` set.
+
+    Raises
+    ------
+    SceneError
+        When an override names no parameter of the scene or has a bad value.
+    """
+    own = {**(common or {}), **HARD_CASES[name]}
+    overrides = {"cells": cells, **own, **extra}
+    return own, load_scene(overrides.pop("scene", "monodisperse"), **overrides)
+
+
 def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
                   write_interval: float | None = None, mesh_from: Path | None = None,
                   common: dict | None = None) -> dict:
@@ -159,11 +173,8 @@ def run_hard_case(name: str, sim_time: float, workdir: Path, cells: int = 1400,
     case's cell count (the initial fields are still set per case).
     ``common``: overrides of every case (``--set``), under the case's own.
     """
-    own = {**(common or {}), **HARD_CASES[name]}
-    overrides = {"cells": cells, **own}
-    base = overrides.pop("scene", "monodisperse")
-    scene = load_scene(base, end_time=sim_time,
-                       write_interval=write_interval or sim_time / 3, **overrides)
+    own, scene = hard_case_scene(name, cells, common, end_time=sim_time,
+                                 write_interval=write_interval or sim_time / 3)
     case = prepare_case(scene, case_folder(workdir, name), mesh_from)
     rc = run_case(case, end_time=sim_time, progress_every=600, out=io.StringIO())
     status = run_status(case)
@@ -250,8 +261,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         common = parse_overrides(args.set)
         for name in names:      # a bad parameter stops here, before any case runs
-            own = {"cells": args.cells, **common, **HARD_CASES[name]}
-            load_scene(own.pop("scene", "monodisperse"), **own)
+            hard_case_scene(name, args.cells, common)
     except SceneError as err:
         parser.error(f"--set: {err}")
     # an interrupted case resumes; finished and diverged ones are results

@@ -171,14 +171,21 @@ def test_a_dem_case_not_on_disk_is_measured_from_its_fields_archive(cases, measu
     assert dem_case_or_archive(cases["reference"], tmp_path / "work") == cases["reference"]
 
 
-def test_a_call_for_one_dem_scene_keeps_the_other_s_row():
+def test_a_call_for_one_dem_scene_keeps_the_other_s_row(tmp_path, monkeypatch):
     """dem_study.py SCENE (or a checkout without a case) replaces that row alone, in place."""
-    from dem_study import merged_rows
+    import dem_study
+    from postprocess.tables import read_table, write_table
 
     kept = [{"scene": "scaled_size_dem", "lacey": "0.695"},
             {"scene": "scaled_density_dem", "lacey": "0.800"}]
-    rows = merged_rows(kept, {"scaled_density_dem": {"scene": "scaled_density_dem",
-                                                     "lacey": "0.884"}})
+    monkeypatch.setattr(dem_study, "TABLE", write_table(tmp_path / "dem_study.csv", kept))
+    monkeypatch.setattr(dem_study, "ROOT", tmp_path)
+    (tmp_path / "cases" / "scaled_density_dem").mkdir(parents=True)
+    (tmp_path / "cases" / "scaled_density_dem" / "scene.json").write_text("{}")
+    monkeypatch.setattr(dem_study, "row_of", lambda name: {"scene": name, "lacey": "0.884"})
+    assert dem_study.main(["scaled_density_dem", "--table-only"]) == 0
+    rows = read_table(dem_study.TABLE)
     assert rows == [kept[0], {"scene": "scaled_density_dem", "lacey": "0.884"}]
-    new = merged_rows([], {"a_dem": {"scene": "a_dem"}})
-    assert new == [{"scene": "a_dem"}]
+    dem_study.TABLE.unlink()        # no table yet: the measured row alone
+    assert dem_study.main(["scaled_density_dem", "--table-only"]) == 0
+    assert read_table(dem_study.TABLE) == [{"scene": "scaled_density_dem", "lacey": "0.884"}]
