@@ -123,7 +123,7 @@ def multiphase_values(scene: Scene) -> dict[str, str]:
         "friction_angle_fast", "friction_i0", "solid_drag_shear_rate_floor",
         "closure_diagnostics", "segregation_stress_fraction", "segregation_b",
         "segregation_kappa", "remixing_coefficient", "segregation_mixture_pressure",
-        "segregation_shear_rate", "segregation_pressure_gradient")}
+        "segregation_shear_rate", "segregation_pressure_gradient", "segregation_gate")}
     # v1912's phase models (phaseModel/phaseModel/phaseModels.C): the same
     # pure, inert, moving phase with or without its energy equation
     base["phase_model"] = "pureIsothermalPhaseModel" if scene.isothermal else "purePhaseModel"

@@ -246,14 +246,15 @@ def _same_run(archive: Path, case: Path) -> bool:
 
 
 def carry_over(case: Path, archive: Path, thinned_from: float | None = None,
-               skip_unchanged: bool = False) -> str | None:
+               skip_unchanged: bool = False, keep: tuple[str, ...] = THIN_KEEP) -> str | None:
     """After a run: pack the case into ``archive`` if it stopped or reached its end.
 
     A stopped run's archive lets another checkout resume it; a finished
     one's lets it draw the figures and tables, or run the case further,
     without running it again. With ``skip_unchanged``, an archive that holds
     the run's status and time as they are is kept (a restored case measured
-    again is not packed again). Returns what was done, as a
+    again is not packed again). ``keep``: the fields of the thinned times,
+    as :func:`pack`. Returns what was done, as a
     line to print, or None (a run that failed or diverged is not packed:
     resumed, it would fail again).
     """
@@ -262,7 +263,7 @@ def carry_over(case: Path, archive: Path, thinned_from: float | None = None,
     archive = Path(archive)
     if skip_unchanged and archive.exists() and _same_run(archive, case):
         return None
-    archive = pack(case, archive, thinned_from)
+    archive = pack(case, archive, thinned_from, keep)
     state = "finished" if reached_end(case) else "stopped"
     return (f"{Path(case).name}: {state}; archive {archive} ({archive.stat().st_size / 1e6:.1f}"
             " MB): commit it to resume or redraw elsewhere")

@@ -199,6 +199,10 @@ class Scene:
     #: gradient, or "weight", the pair's weight alpha rho_b g (the
     #: lithostatic pressure of shallow-flow theory; src/ solidSolidSegregation)
     segregation_pressure_gradient: str = "contact"
+    #: where the stress partition acts: "none", everywhere, or "frictional",
+    #: in proportion to the frictional share pf/p of the contact pressure,
+    #: so that grains in flight (no enduring contact) are not sieved
+    segregation_gate: str = "none"
     #: write the solid pair's closure fields (gammaDot, pContact, Kvisc,
     #: stressFraction, segregationForce) at the write times
     closure_diagnostics: bool = False
@@ -517,6 +521,8 @@ SOLID_DRAG_MODELS = ("solidSolidSyamlal", "solidSolidEffectiveViscosity")
 STRESS_FRACTIONS = ("none", "volumeFraction", "GrayThornton", "sizeRatioPower")
 #: what the stress partition acts on (segregation_pressure_gradient)
 PARTITION_GRADIENTS = ("contact", "weight")
+#: where the stress partition acts (segregation_gate)
+PARTITION_GATES = ("none", "frictional")
 
 
 def _validate_segregation(scene: Scene) -> None:
@@ -540,6 +546,9 @@ def _validate_segregation(scene: Scene) -> None:
     if scene.segregation_pressure_gradient not in PARTITION_GRADIENTS:
         raise SceneError(f"parameter 'segregation_pressure_gradient' must be one of"
                          f" {PARTITION_GRADIENTS}, got {scene.segregation_pressure_gradient!r}")
+    if scene.segregation_gate not in PARTITION_GATES:
+        raise SceneError(f"parameter 'segregation_gate' must be one of {PARTITION_GATES},"
+                         f" got {scene.segregation_gate!r}")
     if not 0.0 <= scene.segregation_b <= 1.0:
         raise SceneError(f"parameter 'segregation_b' must lie in [0, 1], got {scene.segregation_b}")
     for key in ("segregation_kappa", "remixing_coefficient", "solid_drag_cd",

@@ -4,7 +4,9 @@
 Each model case of scene ``scaled_size`` or ``scaled_density`` is compared
 with the DEM case of the same scene, ``cases/<scene>_dem`` (coarse-grained
 onto the same 2025-cell mesh, docs/dem.md). The default model cases are the
-multi-fluid runs of :data:`MULTIFLUID` (a case not on disk is reported as
+multi-fluid runs of :data:`MULTIFLUID` (a case not on disk is restored
+from ``segregation_study.py``'s archive into ``--workdir``, whose last
+revolution is then the window; without either it is reported as
 missing) and four reduced runs the script makes (or
 extends, or finds done) in ``--workdir`` (default ``run/dem_compare``):
 each scene with the analytic kinematics and with the DEM case's own (its
@@ -175,8 +177,13 @@ def write_interval(case: DrumCase) -> float | None:
 
 
 def written_times(case: DrumCase) -> list[float]:
-    """The written times holding every solid's alpha and U, on the case's write grid."""
-    return on_write_grid(case.times(), write_interval(case))
+    """The written times holding every solid's alpha, on the case's write grid.
+
+    An archived multi-fluid run may hold its velocities at the newest time
+    alone: the surface speed is then NaN at the others.
+    """
+    need = tuple(f"alpha.{p}" for p in case.solid_phases)
+    return on_write_grid(case.times(complete_for=need), write_interval(case))
 
 
 def window(times: list[float], t_end: float, period: float) -> list[float]:
@@ -215,24 +222,28 @@ def measure_case(path: Path) -> Measured:
     Raises
     ------
     CaseError
-        When the case has no written time with every solid's alpha and U.
+        When the case has no written time with every solid's alpha.
     """
     case = DrumCase(path, keep=("alpha.", "U."))
     times = written_times(case)
     if not times:
-        raise CaseError(f"{case.path}: no written time with every solid's alpha and U")
+        raise CaseError(f"{case.path}: no written time with every solid's alpha")
     mesh, radius = case.mesh, case.scene["drum_diameter"] / 2
     sampler = BedSampler(mesh.centres, radius)
     windows = WindowMap.build(mesh.polygons, WINDOW)
     a, b = small_and_large(case)             # the fines first, as postprocess.core takes them
     s, l = a["name"], b["name"]
+    # the times with every solid's velocity (an archive's newest time alone)
+    moving = set(case.times(complete_for=tuple(f"U.{p}" for p in case.solid_phases)))
     out = Measured(case, times)
     for t in times:
         row, (alphas, surface) = measure(case, sampler, t)
-        solids = sum(alphas.values())
-        u = sum(alphas[p][:, None] * case.field(f"U.{p}", t) for p in alphas)
-        u = u / np.maximum(solids, 1e-12)[:, None]
-        speed = sampler.surface_speed(surface, u, solids) if surface is not None else math.nan
+        speed = math.nan
+        if surface is not None and t in moving:
+            solids = sum(alphas.values())
+            u = sum(alphas[p][:, None] * case.field(f"U.{p}", t) for p in alphas)
+            speed = sampler.surface_speed(surface, u / np.maximum(solids, 1e-12)[:, None],
+                                          solids)
         try:
             lacey = mixing_indices(bed_samples(alphas[s], alphas[l], mesh.areas,
                                                mesh.depth, a["diameter"], b["diameter"],
@@ -251,8 +262,16 @@ def measure_case(path: Path) -> Measured:
 
 
 def steady_text(m: Measured) -> str:
-    """Revolutions to Lacey's steady state (``drum-post indices``'s rule), or "not steady after N"."""
+    """Revolutions to Lacey's steady state (``drum-post indices``'s rule), or "not steady after N".
+
+    A run restored from an archive, whose written times after the initial
+    state begin half a revolution or more after the start, has no series to
+    judge: "archive: last revolution".
+    """
     period = m.case.period
+    later = [t for t in m.times if t > 0]
+    if later and later[0] >= 0.5 * period:
+        return "archive: last revolution"
     t_ss = steady_state_time(np.array(m.times), m.series("lacey"), period, STEADY_TOL,
                              average_over=period)
     if math.isfinite(t_ss):
@@ -463,6 +482,19 @@ def figure(path: Path, pairs: dict[str, tuple[Measured, list[tuple[ModelCase, Me
     return path
 
 
+def multifluid_case_or_archive(case: Path, workdir: Path) -> Path:
+    """A multi-fluid case on disk, or else restored from ``segregation_study.py``'s archive.
+
+    The archive holds the run's last revolution (fractions, and for the
+    DEM-judged scenes the velocities), which is the window compared.
+    """
+    from cases.restart import on_disk_or_restored
+
+    from segregation_study import archive_of
+
+    return on_disk_or_restored(case, archive_of(Path(case)), workdir)
+
+
 def dem_case_or_archive(case: Path, workdir: Path) -> Path:
     """A DEM case on disk, or else its coarse-grained fields restored from their archive.
 
@@ -529,7 +561,8 @@ def main(argv: list[str] | None = None) -> int:
           flush=True)
     models: list[ModelCase] = []
     if not args.only:
-        models += [ModelCase(label, ROOT / path, scene, "multi-fluid")
+        models += [ModelCase(label, multifluid_case_or_archive(ROOT / path, args.workdir),
+                             scene, "multi-fluid")
                    for label, path, scene in MULTIFLUID]
         reduced = reduced_cases(args.workdir)
         if not args.no_reduced:

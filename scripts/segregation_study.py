@@ -91,6 +91,10 @@ DENSE_DRAG = {"solid_drag_model": "solidSolidEffectiveViscosity",
               "solid_hindrance_coefficient": 0.0, "solid_drag_cd": 0.02,
               "segregation_stress_fraction": "none", "collisional_pressure": "phase"}
 
+#: the stress partition on the pair's weight where enduring contacts carry
+#: the contact pressure (src/ solidSolidSegregation, gate frictional)
+GATED_WEIGHT = {"segregation_pressure_gradient": "weight", "segregation_gate": "frictional"}
+
 #: name -> (overrides of the scene, cells or None for --cells)
 VARIANTS: dict[str, tuple[dict, int | None]] = {
     "former default (hindrance 1e5)": (FORMER, None),
@@ -202,6 +206,13 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     # the same on the scaled drum, whose DEM reference judges it
     "scaled drum, default closures, weight partition": (
         {"segregation_pressure_gradient": "weight"}, 2000),
+    # the weight partition where enduring contacts carry the pressure (gate
+    # frictional: times pf/p), so that grains in flight are not sieved
+    "default closures, 5456 cells, gated weight partition": (GATED_WEIGHT, 5500),
+    "scaled drum, default closures, gated weight partition": (GATED_WEIGHT, 2000),
+    "fill 10 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
+    "fill 15 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
+    "fill 20 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
     # the density scenes' c_d fitted to Xiao et al.'s density segregation
     # (scripts/segregation_calibration.py) in place of the size scenes'
     "scaled density, mixture theory, c_d 0.63": (
@@ -236,6 +247,11 @@ def variant_scene(name: str, cells: int, revolutions: float):
     return dataclasses.replace(scene, end_time=revolutions * scene.period)
 
 
+#: the scenes with a DEM reference: their archives keep the last
+#: revolution's velocities too, for scripts/dem_compare.py's surface speed
+DEM_JUDGED = ("scaled_size", "scaled_density")
+
+
 def archive_of(case: Path) -> Path:
     """Where a variant's case is packed: beside its figure."""
     return FIGURES / f"{case.name}.tar.xz"
@@ -244,8 +260,9 @@ def archive_of(case: Path) -> Path:
 def archive(name: str, case: Path) -> None:
     """Pack a finished or stopped variant, with its last revolution's solids fractions.
 
-    Another checkout then measures it, draws its map, resumes it or feeds
-    the reduced level's bench with a mean over that revolution. An archive
+    Another checkout then measures it, draws its map, resumes it, feeds
+    the reduced level's bench with a mean over that revolution or compares
+    it with the DEM (:data:`DEM_JUDGED`: with the velocities). An archive
     that already holds the run as it is stays as it is.
     """
     from cases.restart import RestartError, carry_over
@@ -256,7 +273,9 @@ def archive(name: str, case: Path) -> None:
     try:
         said = carry_over(case, archive_of(case),
                           thinned_from=max(0.0, times[-1] - DrumCase(case).period),
-                          skip_unchanged=True)
+                          skip_unchanged=True,
+                          keep=("alpha.*", "U.*") if SCENE_OF.get(name) in DEM_JUDGED
+                          else ("alpha.*",))
     except RestartError as err:
         said = f"{name}: not packed: {err}"
     if said:

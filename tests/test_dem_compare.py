@@ -171,6 +171,32 @@ def test_a_dem_case_not_on_disk_is_measured_from_its_fields_archive(cases, measu
     assert dem_case_or_archive(cases["reference"], tmp_path / "work") == cases["reference"]
 
 
+def test_a_multifluid_run_not_on_disk_is_measured_from_its_archive(cases, measured, tmp_path,
+                                                                   monkeypatch):
+    """segregation_study packs a run's last revolution (the fractions alone, as
+    before its DEM-judged scenes kept the velocities); dem_compare restores it
+    and measures that revolution as on disk, with no steady-state verdict."""
+    import segregation_study
+    from cases.restart import pack
+    from dem_compare import multifluid_case_or_archive
+
+    monkeypatch.setattr(segregation_study, "FIGURES", tmp_path / "segregation")
+    reference, full = cases["reference"], measured["reference"]
+    period = full.case.period
+    pack(reference, segregation_study.archive_of(reference), thinned_from=full.times[-1] - period)
+    restored = multifluid_case_or_archive(tmp_path / "run" / reference.name, tmp_path / "work")
+    assert restored == tmp_path / "work" / reference.name
+    again = measure_case(restored)
+    # the initial state, then the last revolution
+    last = [0.0] + window(full.times, full.times[-1], period + 1e-6)
+    assert again.times == pytest.approx(last) and len(last) == WRITES + 2
+    for key in ("radial_index", "lacey", "angle_deg"):
+        assert np.allclose(again.series(key), [full.values[t][key] for t in last],
+                           equal_nan=True)
+    assert steady_text(again) == "archive: last revolution"
+    assert steady_text(full) != "archive: last revolution"
+
+
 def test_a_call_for_one_dem_scene_keeps_the_other_s_row(tmp_path, monkeypatch):
     """dem_study.py SCENE (or a checkout without a case) replaces that row alone, in place."""
     import dem_study

@@ -43,6 +43,8 @@ def test_every_scene_of_the_table_is_valid():
     ({"friction_pressure": "kinetic"}, "'friction_pressure'"),
     ({"friction_stress": "shared"}, "'friction_stress'"),
     ({"collisional_pressure": "kinetic"}, "'collisional_pressure'"),
+    ({"segregation_pressure_gradient": "wieght"}, "'segregation_pressure_gradient'"),
+    ({"segregation_gate": "dilute"}, "'segregation_gate'"),
     ({"friction_pressure": "total", "solver": "twoPhaseEulerFoam",
       "frictional_stress_model": "JohnsonJacksonSchaeffer"}, "'friction_pressure'"),
     ({"friction_fluctuation_strain_rate": True, "frictional_stress_model": "muI"},

@@ -63,6 +63,20 @@ namespace
         }
         return gradient == "weight";
     }
+
+    // gate: "none" (the default) or "frictional"
+    bool frictionalGate(const Foam::dictionary& dict, const Foam::phasePair& pair)
+    {
+        const Foam::word gate(dict.lookupOrDefault<Foam::word>("gate", "none"));
+        if (gate != "none" && gate != "frictional")
+        {
+            FatalIOErrorInFunction(dict)
+                << "solidSolidSegregation (pair " << pair.name()
+                << "): gate must be none or frictional, got "
+                << gate << Foam::exit(Foam::FatalIOError);
+        }
+        return gate == "frictional";
+    }
 }
 
 
@@ -80,6 +94,7 @@ Foam::liftModels::solidSolidSegregation::solidSolidSegregation
     gammaDotSieve_(dict.lookupOrDefault<scalar>("gammaDotSieve", 0)),
     mixturePressure_(dict.lookupOrDefault<Switch>("mixturePressure", true)),
     partitionWeight_(partitionsWeight(dict, pair)),
+    frictionalGate_(frictionalGate(dict, pair)),
     writeFields_(dict.lookupOrDefault<Switch>("writeFields", false))
 {
     if (A_ < 0)
@@ -165,6 +180,29 @@ void Foam::liftModels::solidSolidSegregation::coefficients
     {
         // no gate: not gammaDot^2/gammaDot^2, which is 0/0 in a bed at rest
         a1 = f1 - phi1();
+    }
+    if (frictionalGate_)
+    {
+        // the share of the contact pressure that enduring contacts carry:
+        // kinetic sieving needs them (pf <= p, so 0 where p = 0)
+        const volScalarField pf
+        (
+            model::lookup(p1, typeName).frictionalPressure()
+        );
+        const volScalarField gate
+        (
+            IOobject::groupName("sieveGate", pair_.name()),
+            min
+            (
+                pf/max(p(), dimensionedScalar("small", p().dimensions(), VSMALL)),
+                scalar(1)
+            )
+        );
+        a1.ref() *= gate;
+        if (writeFields_ && mesh.time().writeTime())
+        {
+            gate.write();
+        }
     }
     if (partitionWeight_)
     {

@@ -77,6 +77,18 @@ Description
     holds a small part of the weight (docs/segregation.md, "Why the heavy
     large grains form the core").
 
+    With gate frictional, term 1 acts in proportion to the share of the
+    contact pressure that enduring contacts carry:
+        term 1 times pf/p   (0 where p = 0),
+    pf the mixture's frictional pressure. Kinetic sieving is a mechanism of
+    enduring contacts, and shallow-flow theory's partition assumes a dense,
+    contact-bound flow (Gray and Thornton 2005; Savage and Lun 1988, J.
+    Fluid Mech. 189:311). Below alphaMinFriction (pf = 0) the grains fly
+    and collide: there the partition of the weight would lift the large
+    grains out of the layer into the air, and the kinetic theory's own
+    drivers are what remains. The gate has no coefficient: in a rolling
+    bed pf/p is about 1 at solids fractions above 0.4 and 0 below 0.25.
+
     Coefficients (the pair's entry in the lift table of phaseProperties):
         type            solidSolidSegregation;
         stressFraction  sizeRatioPower;  // or GrayThornton, volumeFraction
@@ -86,6 +98,7 @@ Description
         gammaDotSieve   0;               // term 1 times gammaDot^2/(gammaDot^2
                                          // + gammaDotSieve^2) (default 0)
         pressureGradient contact;        // or weight: what term 1 partitions
+        gate            none;            // or frictional: term 1 times pf/p
         writeFields     no;              // write f_1 and the force
 
     A = 0.04 is the order of the shear-induced self-diffusion coefficient
@@ -134,6 +147,9 @@ class solidSolidSegregation
 
         //- Term 1 partitions the pair's weight, not the contact pressure
         const bool partitionWeight_;
+
+        //- Term 1 times the frictional share pf/p of the contact pressure
+        const bool frictionalGate_;
 
         //- Write f_1 and the force at the write times
         const bool writeFields_;
