@@ -199,9 +199,10 @@ class Scene:
     #: gradient, or "weight", the pair's weight alpha rho_b g (the
     #: lithostatic pressure of shallow-flow theory; src/ solidSolidSegregation)
     segregation_pressure_gradient: str = "contact"
-    #: where the stress partition acts: "none", everywhere, or "frictional",
-    #: in proportion to the frictional share pf/p of the contact pressure,
-    #: so that grains in flight (no enduring contact) are not sieved
+    #: where the stress partition acts: "none", everywhere; "frictional", in
+    #: proportion to the frictional share pf/p of the contact pressure; or
+    #: "packing", by the solids fraction: 1 from alpha_min_friction up, 0
+    #: below half of it; either way grains in flight are not sieved
     segregation_gate: str = "none"
     #: write the solid pair's closure fields (gammaDot, pContact, Kvisc,
     #: stressFraction, segregationForce) at the write times
@@ -522,7 +523,7 @@ STRESS_FRACTIONS = ("none", "volumeFraction", "GrayThornton", "sizeRatioPower")
 #: what the stress partition acts on (segregation_pressure_gradient)
 PARTITION_GRADIENTS = ("contact", "weight")
 #: where the stress partition acts (segregation_gate)
-PARTITION_GATES = ("none", "frictional")
+PARTITION_GATES = ("none", "frictional", "packing")
 
 
 def _validate_segregation(scene: Scene) -> None:

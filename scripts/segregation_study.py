@@ -94,6 +94,8 @@ DENSE_DRAG = {"solid_drag_model": "solidSolidEffectiveViscosity",
 #: the stress partition on the pair's weight where enduring contacts carry
 #: the contact pressure (src/ solidSolidSegregation, gate frictional)
 GATED_WEIGHT = {"segregation_pressure_gradient": "weight", "segregation_gate": "frictional"}
+#: the same where the solids are packed to the onset of friction (gate packing)
+PACKED_WEIGHT = {"segregation_pressure_gradient": "weight", "segregation_gate": "packing"}
 
 #: name -> (overrides of the scene, cells or None for --cells)
 VARIANTS: dict[str, tuple[dict, int | None]] = {
@@ -213,6 +215,12 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "fill 10 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
     "fill 15 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
     "fill 20 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
+    # the weight partition gated by the solids fraction (gate packing)
+    "default closures, 5456 cells, weight partition, packing gate": (PACKED_WEIGHT, 5500),
+    "scaled drum, default closures, weight partition, packing gate": (PACKED_WEIGHT, 2000),
+    "fill 10 %, default closures, weight partition, packing gate": (PACKED_WEIGHT, 5500),
+    "fill 15 %, default closures, weight partition, packing gate": (PACKED_WEIGHT, 5500),
+    "fill 20 %, default closures, weight partition, packing gate": (PACKED_WEIGHT, 5500),
     # the density scenes' c_d fitted to Xiao et al.'s density segregation
     # (scripts/segregation_calibration.py) in place of the size scenes'
     "scaled density, mixture theory, c_d 0.63": (
@@ -238,12 +246,21 @@ SCENE_OF = {name: scene for name in VARIANTS for prefix, scene in SCENE_PREFIXES
 STUDY = Study({name: overrides for name, (overrides, _) in VARIANTS.items()})
 
 
+#: the stress partition of every variant that names none: the contact
+#: pressure's gradient, ungated, the scene table's until the gated partition
+#: of the weight replaced it; the variants called "default closures" are the
+#: scene table's other closures under it, those called "gated weight
+#: partition" the scene table's own
+CONTACT = {"segregation_pressure_gradient": "contact", "segregation_gate": "none"}
+
+
 def variant_scene(name: str, cells: int, revolutions: float):
     """The scene of variant ``name``, run for ``revolutions``."""
     overrides, own_cells = VARIANTS[name]
     base = SCENE_OF.get(name, SCENE)
     scene = load_scene(base, cells=own_cells or cells, stop_when_steady=False,
-                       **({"write_interval": 1.0} if base == SCENE else {}), **overrides)
+                       **({"write_interval": 1.0} if base == SCENE else {}),
+                       **{**CONTACT, **overrides})
     return dataclasses.replace(scene, end_time=revolutions * scene.period)
 
 

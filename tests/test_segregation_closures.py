@@ -14,8 +14,8 @@ import pytest
 
 import ktgf_reference as ref
 from conftest import requires_openfoam
-from test_multisolid import (PHI, PHI2, I0, FRICTION_CFR, _close, _g0, closure_case,  # noqa: F401
-                             closure_run)
+from test_multisolid import (ALPHA_MIN_FRICTION, PHI, PHI2, I0, FRICTION_CFR, _close, _g0,  # noqa: F401
+                             closure_case, closure_run)
 
 pytestmark = [requires_openfoam, pytest.mark.openfoam]
 
@@ -112,32 +112,39 @@ def test_partition_of_the_weight(tmp_path):
     assert np.all(force[:, 0] == 0) and np.all(force[:, 2] == 0)
 
 
-def test_the_frictional_gate_sieves_only_under_enduring_contact(tmp_path, closure_case):
-    """gate frictional: the weight partition times pf/p, 0 where the box has no pf.
+@pytest.mark.parametrize("gate", ["frictional", "packing"])
+def test_a_gate_sieves_only_under_enduring_contact(tmp_path, closure_case, gate):
+    """The weight partition times the gate, 0 where the box has no contact.
 
-    The written gate is pf/pContact of the same step (pf from the reference
-    box's written pf fields), and the force is the gate times the ungated one.
+    frictional: the written gate is pf/pContact of the same step (pf from
+    the reference box's written pf fields); packing: the ramp from 0 at
+    alphaMinFriction/2 to 1 at alphaMinFriction in the solids fraction.
+    The force is the gate times the ungated one.
     """
-    solids, field = closure_run(tmp_path, "gated", **DENSE, segregation_stress_fraction=
+    solids, field = closure_run(tmp_path, gate, **DENSE, segregation_stress_fraction=
                                 "sizeRatioPower", segregation_kappa=1.3, segregation_shear_rate=0.0,
                                 remixing_coefficient=0.0, segregation_mixture_pressure=False,
-                                segregation_pressure_gradient="weight",
-                                segregation_gate="frictional")
-    _, field_ref = closure_case
+                                segregation_pressure_gradient="weight", segregation_gate=gate)
     small, large = solids
-    pf = field_ref("pf.small") + field_ref("pf.large")
-    pressure = field(f"pContact.{PAIR}")
-    expected_gate = np.where(pressure > 0, pf / np.where(pressure > 0, pressure, 1.0), 0.0)
-    gate = field(f"sieveGate.{LIFT_PAIR}")
-    _close(gate, expected_gate, "pf/p")
-    assert (gate == 0).sum() >= 3 and (gate > 0.99).sum() >= 3, "the box spans the gate"
     alpha = small.alpha + large.alpha
+    if gate == "frictional":
+        _, field_ref = closure_case
+        pf = field_ref("pf.small") + field_ref("pf.large")
+        pressure = field(f"pContact.{PAIR}")
+        expected_gate = np.where(pressure > 0, pf / np.where(pressure > 0, pressure, 1.0), 0.0)
+    else:
+        half = ALPHA_MIN_FRICTION / 2
+        expected_gate = np.clip((alpha - half) / half, 0.0, 1.0)
+        assert np.any((expected_gate > 0) & (expected_gate < 1)), "the box spans the ramp"
+    written = field(f"sieveGate.{LIFT_PAIR}")
+    _close(written, expected_gate, f"{gate} gate")
+    assert (written == 0).sum() >= 3 and (written > 0.99).sum() >= 3, "the box spans the gate"
     phi = small.alpha / alpha
     f = ref.stress_fraction_size_ratio_power(phi, small.diameter, large.diameter, 1.3)
     rho_b = phi * small.density + (1 - phi) * large.density
     force = field(f"segregationForce.{LIFT_PAIR}")
-    _close(force[:, 1], expected_gate * (f - phi) * alpha * rho_b * -9.81, "gated partition, y")
-    assert np.all(force[gate == 0] == 0)
+    _close(force[:, 1], expected_gate * (f - phi) * alpha * rho_b * -9.81, f"{gate}-gated partition")
+    assert np.all(force[written == 0] == 0)
 
 
 def test_a_drum_from_rest_starts_under_the_segregation_force(tmp_path):

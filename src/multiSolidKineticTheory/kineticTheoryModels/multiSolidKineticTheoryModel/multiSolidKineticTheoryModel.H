@@ -400,6 +400,12 @@ public:
                 return phase_;
             }
 
+            //- The solids fraction where the frictional stress starts
+            const dimensionedScalar& alphaMinFriction() const
+            {
+                return alphaMinFriction_;
+            }
+
             //- Granular temperature
             const volScalarField& Theta() const
             {

@@ -64,18 +64,18 @@ namespace
         return gradient == "weight";
     }
 
-    // gate: "none" (the default) or "frictional"
-    bool frictionalGate(const Foam::dictionary& dict, const Foam::phasePair& pair)
+    // gate: "none" (the default), "frictional" or "packing"
+    Foam::word partitionGate(const Foam::dictionary& dict, const Foam::phasePair& pair)
     {
         const Foam::word gate(dict.lookupOrDefault<Foam::word>("gate", "none"));
-        if (gate != "none" && gate != "frictional")
+        if (gate != "none" && gate != "frictional" && gate != "packing")
         {
             FatalIOErrorInFunction(dict)
                 << "solidSolidSegregation (pair " << pair.name()
-                << "): gate must be none or frictional, got "
+                << "): gate must be none, frictional or packing, got "
                 << gate << Foam::exit(Foam::FatalIOError);
         }
-        return gate == "frictional";
+        return gate;
     }
 }
 
@@ -94,7 +94,7 @@ Foam::liftModels::solidSolidSegregation::solidSolidSegregation
     gammaDotSieve_(dict.lookupOrDefault<scalar>("gammaDotSieve", 0)),
     mixturePressure_(dict.lookupOrDefault<Switch>("mixturePressure", true)),
     partitionWeight_(partitionsWeight(dict, pair)),
-    frictionalGate_(frictionalGate(dict, pair)),
+    gate_(partitionGate(dict, pair)),
     writeFields_(dict.lookupOrDefault<Switch>("writeFields", false))
 {
     if (A_ < 0)
@@ -181,22 +181,32 @@ void Foam::liftModels::solidSolidSegregation::coefficients
         // no gate: not gammaDot^2/gammaDot^2, which is 0/0 in a bed at rest
         a1 = f1 - phi1();
     }
-    if (frictionalGate_)
+    if (gate_ != "none")
     {
-        // the share of the contact pressure that enduring contacts carry:
-        // kinetic sieving needs them (pf <= p, so 0 where p = 0)
-        const volScalarField pf
-        (
-            model::lookup(p1, typeName).frictionalPressure()
-        );
+        const model& kt = model::lookup(p1, typeName);
+        tmp<volScalarField> tgate;
+        if (gate_ == "frictional")
+        {
+            // the share of the contact pressure that enduring contacts
+            // carry: kinetic sieving needs them (pf <= p, so 0 where p = 0)
+            tgate = min
+            (
+                kt.frictionalPressure()
+               /max(p(), dimensionedScalar("small", p().dimensions(), VSMALL)),
+                scalar(1)
+            );
+        }
+        else
+        {
+            // packed to the onset of enduring contact: 1 from
+            // alphaMinFriction up, 0 below half of it
+            const dimensionedScalar half(0.5*kt.alphaMinFriction());
+            tgate = min(max((alpha - half)/half, scalar(0)), scalar(1));
+        }
         const volScalarField gate
         (
             IOobject::groupName("sieveGate", pair_.name()),
-            min
-            (
-                pf/max(p(), dimensionedScalar("small", p().dimensions(), VSMALL)),
-                scalar(1)
-            )
+            tgate
         );
         a1.ref() *= gate;
         if (writeFields_ && mesh.time().writeTime())

@@ -86,8 +86,16 @@ Description
     Fluid Mech. 189:311). Below alphaMinFriction (pf = 0) the grains fly
     and collide: there the partition of the weight would lift the large
     grains out of the layer into the air, and the kinetic theory's own
-    drivers are what remains. The gate has no coefficient: in a rolling
-    bed pf/p is about 1 at solids fractions above 0.4 and 0 below 0.25.
+    drivers are what remains. The gate has no coefficient: pf/p is 0
+    below alphaMinFriction and tends to 1 towards packing. Where the
+    model's flowing layer dilates towards alphaMinFriction, the collisions
+    carry most of its pressure and this gate fades the partition there too.
+
+    With gate packing, term 1 acts where the grains are packed to the
+    model's onset of enduring contact, by the solids fraction alone:
+        term 1 times min(1, max(0, (alpha - alpha_c/2)/(alpha_c/2))) ,
+    alpha_c = alphaMinFriction: 1 wherever the frictional stress acts,
+    falling linearly to 0 at half its onset (the half: a ramp, not a fit).
 
     Coefficients (the pair's entry in the lift table of phaseProperties):
         type            solidSolidSegregation;
@@ -98,7 +106,8 @@ Description
         gammaDotSieve   0;               // term 1 times gammaDot^2/(gammaDot^2
                                          // + gammaDotSieve^2) (default 0)
         pressureGradient contact;        // or weight: what term 1 partitions
-        gate            none;            // or frictional: term 1 times pf/p
+        gate            none;            // frictional: term 1 times pf/p;
+                                         // packing: times the ramp in alpha
         writeFields     no;              // write f_1 and the force
 
     A = 0.04 is the order of the shear-induced self-diffusion coefficient
@@ -148,8 +157,9 @@ class solidSolidSegregation
         //- Term 1 partitions the pair's weight, not the contact pressure
         const bool partitionWeight_;
 
-        //- Term 1 times the frictional share pf/p of the contact pressure
-        const bool frictionalGate_;
+        //- Where term 1 acts: none (everywhere), frictional (times pf/p)
+        //  or packing (times a ramp in the solids fraction)
+        const word gate_;
 
         //- Write f_1 and the force at the write times
         const bool writeFields_;
