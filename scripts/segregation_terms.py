@@ -14,8 +14,11 @@ reports, in the flowing layer and the passive bed (``postprocess.slip``):
 - the segregation model's whole force on the fines along the flow and into
   the bed (partition, remixing and the phase pressure's composition part
   taken back), and the slip it alone would give, force/K_visc;
-- its partition term alone, ``(phi_s - f_s) grad(p)`` with p the contact
-  pressure (``pContact``, its gradient from ``postProcess``), the slip it
+- the mean solids fraction and the partition's gate (``sieveGate``, 1
+  where the scene has none);
+- its partition term alone, ``(phi_s - f_s) grad(p)`` times the gate, with
+  p the contact pressure (``pContact``, its gradient from ``postProcess``),
+  or the pair's weight ``alpha rho_b g`` under the weight partition, the slip it
   alone would give, and the contact support: the contact pressure's
   gradient into the bed over the solids' weight into the bed (1 where the
   contact pressure holds the bed up, as the partition's theory assumes);
@@ -125,16 +128,26 @@ def terms(case_path: Path) -> dict:
     _, weight_normal = r.components((a_s * rho[s] + a_l * rho[l])[:, None] * gravity)
     grad_p = case.field(f"grad(pContact.{pair})", t)[:, :2]
     _, grad_p_normal = r.components(grad_p)
+    # the partition's gate (sieveGate, written where the scene gates it): 1 without
+    gate = (case.field(f"sieveGate.{lift}", t) if case.has_field(f"sieveGate.{lift}", t)
+            else np.ones(len(a_s)))
     if case.has_field(f"stressFraction.{lift}", t):
         # (phi_1 - f_1) grad(p) on the pair's first phase; on the fines with the force's sign
         first = case.scene["phases"][0]["name"]
         phi_1 = case.field(f"alpha.{first}", t) / alpha
         gap = -sign * (phi_1 - case.field(f"stressFraction.{lift}", t))
-        _, partition_normal = r.components(gap[:, None] * grad_p)
+        if case.scene.get("segregation_pressure_gradient") == "weight":
+            # the weight partition: the pair's weight alpha rho_b g for grad(p)
+            partitioned = (a_s * rho[s] + a_l * rho[l])[:, None] * gravity
+        else:
+            partitioned = grad_p
+        _, partition_normal = r.components((gap * gate)[:, None] * partitioned)
     else:
         partition_normal = np.full(len(a_s), math.nan)
     for region in ("layer", "passive"):
         row[f"{region}_cells"] = int(getattr(r, region).sum())
+        row[f"{region}_alpha"] = r.mean(a_s + a_l, region)
+        row[f"{region}_sieve_gate"] = r.mean(gate, region)
         row[f"{region}_pprime_ratio"] = r.mean(ratio, region)
         row[f"{region}_slip_normal_mm_s"] = 1e3 * r.mean(slip_normal, region)
         row[f"{region}_slip_along_mm_s"] = 1e3 * r.mean(slip_along, region)

@@ -43,3 +43,26 @@ def test_the_layer_is_held_up_by_more_than_its_contact_pressure(tmp_path):
     assert row["layer_partition_slip_normal_mm_s"] > 0 > row["layer_buoyancy_slip_normal_mm_s"]
     assert abs(row["layer_buoyancy_slip_normal_mm_s"]) > row["layer_partition_slip_normal_mm_s"]
     assert row["layer_slip_normal_mm_s"] < 0
+
+
+GATED = (ROOT / "docs" / "results" / "segregation"
+         / "default_closures__5456_cells__gated_weight_partition.tar.xz")
+
+
+@requires_openfoam
+@pytest.mark.skipif(not GATED.exists(), reason="the gated size-scene archive is not in this checkout")
+def test_the_frictional_gate_fades_the_partition_in_the_layer_not_in_the_bed(tmp_path):
+    """The size scene under the weight partition, gate frictional (pf/p).
+
+    The passive bed is packed: the frictional pressure carries its contact
+    pressure and the gate is near 1. The flowing layer dilates towards
+    alphaMinFriction, the collisions carry part of its pressure, and the
+    gate falls; the partition of the weight still pushes the fines in.
+    """
+    case = tmp_path / "size"
+    t = restore(GATED, case)
+    row = terms.terms(terms.diagnostic_copy(case, t, 0.02, tmp_path / "copy"))
+    assert row["passive_sieve_gate"] > 0.9
+    assert 0 < row["layer_sieve_gate"] < 0.8
+    assert row["layer_alpha"] < row["passive_alpha"]
+    assert row["layer_partition_slip_normal_mm_s"] > 0
