@@ -123,8 +123,10 @@ def over(times: list[float]) -> str:
 #: the full runs under the bidisperse default: scene -> its variant of
 #: scripts/segregation_study.py, whose case is packed with ``drum-case pack
 #: CASE -o docs/results/segregation/<case folder>.tar.xz``
-DEFAULT_RUNS = {"size": "default closures, 5456 cells", "fill10": "fill 10 %, default closures",
-                "fill15": "fill 15 %, default closures", "fill20": "fill 20 %, default closures"}
+DEFAULT_RUNS = {"size": "default closures, 5456 cells, gated weight partition",
+                "fill10": "fill 10 %, default closures, gated weight partition",
+                "fill15": "fill 15 %, default closures, gated weight partition",
+                "fill20": "fill 20 %, default closures, gated weight partition"}
 #: the references ``--reference`` chooses from
 REFERENCES = ("default", "study")
 
