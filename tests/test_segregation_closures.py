@@ -101,7 +101,7 @@ def test_partition_of_the_weight(tmp_path):
     solids, field = closure_run(tmp_path, "weight", **DENSE, segregation_stress_fraction=
                                 "sizeRatioPower", segregation_kappa=1.3, segregation_shear_rate=0.0,
                                 remixing_coefficient=0.0, segregation_mixture_pressure=False,
-                                segregation_pressure_gradient="weight")
+                                segregation_pressure_gradient="weight", segregation_gate="none")
     small, large = solids
     alpha = small.alpha + large.alpha
     phi = small.alpha / alpha

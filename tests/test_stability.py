@@ -25,9 +25,13 @@ KNOWN_THETA_CAP = {n for n in HARD_CASES if "equilibrium Theta" in n}
 #: does not touch), and at 5e-4 s, which has both diverged and finished on
 #: this machine, its mass then drifting past 1e-6 (measured, not asserted;
 #: docs/stability.md). The harness must stop a divergence as
-#: such and name the fraction that left its bounds.
-KNOWN_DIVERGED = {"bidisperse: equilibrium Theta, fixed dt 1e-3"}
-MAY_DIVERGE = {"bidisperse: equilibrium Theta, fixed dt 5e-4"}
+#: such and name the fraction that left its bounds. Under the gated weight
+#: partition (the default since 2026-12-24) the 1e-3 s case has finished its
+#: 0.15 s too, so both may diverge (tests/test_openfoam.py checks that a
+#: divergence stops the run).
+KNOWN_DIVERGED: set[str] = set()
+MAY_DIVERGE = {"bidisperse: equilibrium Theta, fixed dt 1e-3",
+               "bidisperse: equilibrium Theta, fixed dt 5e-4"}
 
 
 @pytest.mark.parametrize("name", list(HARD_CASES))
