@@ -137,8 +137,12 @@ def default_archive(scene: str) -> Path:
 
 
 def default_case(workdir: Path, scene: str) -> Path:
-    """Where :func:`full_reference` restores ``scene``'s run under the default."""
-    return workdir / f"default_{scene}"
+    """Where :func:`full_reference` restores ``scene``'s run under the default.
+
+    Named by the run's case, so that a run restored under an earlier
+    default is not taken for the current one.
+    """
+    return workdir / f"default_{case_folder(Path(), DEFAULT_RUNS[scene]).name}"
 
 
 def full_reference(scene: str, workdir: Path, which: str = "study"
