@@ -14,6 +14,8 @@ Examples
 
 from __future__ import annotations
 
+import math
+
 import json
 import os
 from dataclasses import dataclass
@@ -161,6 +163,19 @@ def on_write_grid(times: list[float], interval: float | None) -> list[float]:
 def on_grid(t: float, every: float) -> bool:
     """Whether ``t`` is a whole multiple of ``every`` (to round-off of the count)."""
     return abs(t / every - round(t / every)) <= 1e-6 * max(1.0, t / every)
+
+
+def series_gaps(times, interval: float) -> int:
+    """How many regular writes (every ``interval`` [s]) from 0 to the last of ``times`` it misses.
+
+    A run restored from an archive that keeps its newest revolution alone
+    misses the writes before it: its series cannot give a first revolution,
+    a fit or a time to steady state.
+    """
+    if not len(times):
+        return 0
+    regular = {round(t / interval) for t in times if on_grid(t, interval)}
+    return math.floor(times[-1] / interval + 1e-6) + 1 - len(regular)
 
 
 def time_folders(case: Path | str) -> list[tuple[float, Path]]:

@@ -75,7 +75,7 @@ from postprocess.bed import BedSampler  # noqa: E402
 from postprocess.compare import compare_fields, phase_fields  # noqa: E402
 from postprocess.core import bed_centroid, fines_and_large, radial_index  # noqa: E402
 from postprocess.indices import WINDOW, MixingError, WindowMap, bed_samples, mixing_indices  # noqa: E402
-from postprocess.io import CaseError, DrumCase, on_write_grid, run_status  # noqa: E402
+from postprocess.io import CaseError, DrumCase, on_write_grid, run_status, series_gaps  # noqa: E402
 from postprocess.mixing import small_and_large  # noqa: E402
 from postprocess.report import measure  # noqa: E402
 from postprocess.tables import markdown_table, read_table, write_table  # noqa: E402
@@ -269,13 +269,12 @@ def measure_case(path: Path) -> Measured:
 def steady_text(m: Measured) -> str:
     """Revolutions to Lacey's steady state (``drum-post indices``'s rule), or "not steady after N".
 
-    A run restored from an archive, whose written times after the initial
-    state begin half a revolution or more after the start, has no series to
+    A run restored from an archive, whose series misses the writes before
+    its last revolution (:func:`postprocess.io.series_gaps`), has none to
     judge: "archive: last revolution".
     """
-    period = m.case.period
-    later = [t for t in m.times if t > 0]
-    if later and later[0] >= 0.5 * period:
+    period, every = m.case.period, write_interval(m.case)
+    if every and series_gaps(m.times, every):
         return "archive: last revolution"
     t_ss = steady_state_time(np.array(m.times), m.series("lacey"), period, STEADY_TOL,
                              average_over=period)

@@ -58,7 +58,7 @@ from cases.restart import restore_or_start_over
 from cases.run import run_case, written_times
 from cases.scene import load_scene
 from cases.study import Study, add_arguments
-from postprocess.io import CaseError, DrumCase, on_grid, run_status
+from postprocess.io import CaseError, DrumCase, run_status, series_gaps
 from postprocess.tables import markdown_table, read_table
 
 SCENE = "size"
@@ -297,12 +297,6 @@ def archive(name: str, case: Path) -> None:
         said = f"{name}: not packed: {err}"
     if said:
         print(said, flush=True)
-
-
-def series_gaps(times: np.ndarray, interval: float) -> int:
-    """How many regular writes (every ``interval`` [s]) from 0 to the last of ``times`` it misses."""
-    regular = {round(t / interval) for t in times if on_grid(t, interval)}
-    return math.floor(times[-1] / interval + 1e-6) + 1 - len(regular) if len(times) else 0
 
 
 def measure_variant(name: str, case: Path, early: float) -> dict:

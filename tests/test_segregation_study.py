@@ -74,10 +74,12 @@ def test_a_core_series_with_missing_writes_is_told():
     """Writes every 0.5 s to 12.685 s (a stop off the grid): 26 regular ones."""
     import numpy as np
 
+    from postprocess.io import series_gaps
+
     whole = np.append(np.arange(0, 12.51, 0.5), 12.685)
-    assert study.series_gaps(whole, 0.5) == 0
+    assert series_gaps(whole, 0.5) == 0
     resumed = np.concatenate([[0.0], whole[whole >= 5.5]])      # an archive's last revolution
-    assert study.series_gaps(resumed, 0.5) == 10
+    assert series_gaps(resumed, 0.5) == 10
 
 
 def test_a_run_restored_without_its_core_series_reports_no_first_revolution(tmp_path, monkeypatch):

@@ -29,7 +29,6 @@ KNOWN_THETA_CAP = {n for n in HARD_CASES if "equilibrium Theta" in n}
 #: partition (the default since 2026-12-24) the 1e-3 s case has finished its
 #: 0.15 s too, so both may diverge (tests/test_openfoam.py checks that a
 #: divergence stops the run).
-KNOWN_DIVERGED: set[str] = set()
 MAY_DIVERGE = {"bidisperse: equilibrium Theta, fixed dt 1e-3",
                "bidisperse: equilibrium Theta, fixed dt 5e-4"}
 
@@ -38,9 +37,7 @@ MAY_DIVERGE = {"bidisperse: equilibrium Theta, fixed dt 1e-3",
 @pytest.mark.slow
 def test_hard_case_short_run(name, tmp_path, coarse_case):
     row = run_hard_case(name, 0.15, tmp_path, write_interval=0.05, mesh_from=coarse_case)
-    if name in KNOWN_DIVERGED:
-        assert row["status"] == "diverged", row
-    if row["status"] == "diverged" and name in KNOWN_DIVERGED | MAY_DIVERGE:
+    if row["status"] == "diverged" and name in MAY_DIVERGE:
         assert "left [0, 1]" in row["message"], row["message"]
         return
     assert row["status"] == "finished", row["message"]

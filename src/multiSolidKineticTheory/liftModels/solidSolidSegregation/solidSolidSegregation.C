@@ -43,41 +43,27 @@ namespace liftModels
 }
 
 
-// * * * * * * * * * * * * * Local Functions * * * * * * * * * * * * * * * //
+const Foam::Enum
+<
+    Foam::liftModels::solidSolidSegregation::partitionGradient
+>
+Foam::liftModels::solidSolidSegregation::partitionGradientNames
+({
+    { partitionGradient::contact, "contact" },
+    { partitionGradient::weight, "weight" },
+});
 
-namespace
-{
-    // pressureGradient: "contact" (the default) or "weight"
-    bool partitionsWeight(const Foam::dictionary& dict, const Foam::phasePair& pair)
-    {
-        const Foam::word gradient
-        (
-            dict.lookupOrDefault<Foam::word>("pressureGradient", "contact")
-        );
-        if (gradient != "contact" && gradient != "weight")
-        {
-            FatalIOErrorInFunction(dict)
-                << "solidSolidSegregation (pair " << pair.name()
-                << "): pressureGradient must be contact or weight, got "
-                << gradient << Foam::exit(Foam::FatalIOError);
-        }
-        return gradient == "weight";
-    }
 
-    // gate: "none" (the default), "frictional" or "packing"
-    Foam::word partitionGate(const Foam::dictionary& dict, const Foam::phasePair& pair)
-    {
-        const Foam::word gate(dict.lookupOrDefault<Foam::word>("gate", "none"));
-        if (gate != "none" && gate != "frictional" && gate != "packing")
-        {
-            FatalIOErrorInFunction(dict)
-                << "solidSolidSegregation (pair " << pair.name()
-                << "): gate must be none, frictional or packing, got "
-                << gate << Foam::exit(Foam::FatalIOError);
-        }
-        return gate;
-    }
-}
+const Foam::Enum
+<
+    Foam::liftModels::solidSolidSegregation::sieveGate
+>
+Foam::liftModels::solidSolidSegregation::sieveGateNames
+({
+    { sieveGate::none, "none" },
+    { sieveGate::frictional, "frictional" },
+    { sieveGate::packing, "packing" },
+});
 
 
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
@@ -93,8 +79,14 @@ Foam::liftModels::solidSolidSegregation::solidSolidSegregation
     A_(dict.get<scalar>("A")),
     gammaDotSieve_(dict.lookupOrDefault<scalar>("gammaDotSieve", 0)),
     mixturePressure_(dict.lookupOrDefault<Switch>("mixturePressure", true)),
-    partitionWeight_(partitionsWeight(dict, pair)),
-    gate_(partitionGate(dict, pair)),
+    gradient_
+    (
+        partitionGradientNames.getOrDefault
+        (
+            "pressureGradient", dict, partitionGradient::contact
+        )
+    ),
+    gate_(sieveGateNames.getOrDefault("gate", dict, sieveGate::none)),
     writeFields_(dict.lookupOrDefault<Switch>("writeFields", false))
 {
     if (A_ < 0)
@@ -181,11 +173,11 @@ void Foam::liftModels::solidSolidSegregation::coefficients
         // no gate: not gammaDot^2/gammaDot^2, which is 0/0 in a bed at rest
         a1 = f1 - phi1();
     }
-    if (gate_ != "none")
+    if (gate_ != sieveGate::none)
     {
         const model& kt = model::lookup(p1, typeName);
         tmp<volScalarField> tgate;
-        if (gate_ == "frictional")
+        if (gate_ == sieveGate::frictional)
         {
             // the share of the contact pressure that enduring contacts
             // carry: kinetic sieving needs them (pf <= p, so 0 where p = 0)
@@ -214,7 +206,7 @@ void Foam::liftModels::solidSolidSegregation::coefficients
             gate.write();
         }
     }
-    if (partitionWeight_)
+    if (gradient_ == partitionGradient::weight)
     {
         // the lithostatic gradient alpha rho_b g in place of grad(p)
         a1.ref() *= alpha*(phi1()*p1.rho() + (1 - phi1())*p2.rho());
@@ -256,7 +248,7 @@ Foam::liftModels::solidSolidSegregation::pressureGradient
     const volScalarField& p
 ) const
 {
-    if (!partitionWeight_)
+    if (gradient_ == partitionGradient::contact)
     {
         return fvc::grad(p);
     }
@@ -278,7 +270,7 @@ Foam::liftModels::solidSolidSegregation::pressureGradientf
 ) const
 {
     const fvMesh& mesh = p.mesh();
-    if (!partitionWeight_)
+    if (gradient_ == partitionGradient::contact)
     {
         return fvc::snGrad(p)*mesh.magSf();
     }

@@ -125,6 +125,7 @@ SourceFiles
 
 #include "liftModel.H"
 #include "stressFractionModel.H"
+#include "Enum.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -140,6 +141,20 @@ class solidSolidSegregation
 :
     public liftModel
 {
+public:
+
+    //- What term 1 partitions (pressureGradient)
+    enum class partitionGradient { contact, weight };
+
+    //- Where term 1 acts (gate)
+    enum class sieveGate { none, frictional, packing };
+
+    static const Enum<partitionGradient> partitionGradientNames;
+    static const Enum<sieveGate> sieveGateNames;
+
+
+private:
+
     // Private data
 
         //- The pair's stress partition
@@ -154,12 +169,12 @@ class solidSolidSegregation
         //- Take back the composition part of the solver's phase pressure
         const bool mixturePressure_;
 
-        //- Term 1 partitions the pair's weight, not the contact pressure
-        const bool partitionWeight_;
+        //- What term 1 partitions: the contact pressure or the pair's weight
+        const partitionGradient gradient_;
 
-        //- Where term 1 acts: none (everywhere), frictional (times pf/p)
-        //  or packing (times a ramp in the solids fraction)
-        const word gate_;
+        //- Where term 1 acts: everywhere, times pf/p, or times a ramp in
+        //  the solids fraction
+        const sieveGate gate_;
 
         //- Write f_1 and the force at the write times
         const bool writeFields_;
@@ -169,7 +184,7 @@ class solidSolidSegregation
 
         //- The pair's share phi_1 of phase 1 and the force's two
         //  coefficients: minus the force is a1 grad(p) + a2 grad(phi_1)
-        //  (with partitionWeight_, a1 carries alpha rho_b and grad(p) is g)
+        //  (with the weight partition, a1 carries alpha rho_b and grad(p) is g)
         void coefficients
         (
             tmp<volScalarField>& phi1,
