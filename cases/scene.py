@@ -831,6 +831,19 @@ def load_table(path: Path = SCENES_FILE) -> dict[str, dict[str, Any]]:
     return {name: {**defaults, **resolve(name, (name,))} for name in scenes}
 
 
+def dem_references(path: Path = SCENES_FILE) -> dict[str, str]:
+    """``{continuum scene: its DEM scene}``, in the table's order.
+
+    A DEM scene is one of ``solver = "lammps"``; the scene it ``inherits``
+    from gives it its drum, grains, fill and speed, and is the continuum
+    scene it judges.
+    """
+    with open(path, "rb") as fh:
+        raw = tomllib.load(fh).get("scenes", {})
+    return {raw[name]["inherits"]: name for name, values in load_table(path).items()
+            if values.get("solver") == "lammps" and "inherits" in raw[name]}
+
+
 def load_scene(name: str, path: Path = SCENES_FILE, **overrides: Any) -> Scene:
     """The validated scene ``name`` of a table, with optional overrides."""
     table = load_table(path)

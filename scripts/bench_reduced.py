@@ -56,7 +56,7 @@ sys.path.insert(0, str(ROOT))
 
 from cases.generate import generate  # noqa: E402
 from cases.restart import restore  # noqa: E402
-from cases.scene import load_scene  # noqa: E402
+from cases.scene import dem_references, load_scene  # noqa: E402
 from cases.variants import case_folder  # noqa: E402
 from postprocess.compare import compare  # noqa: E402
 from postprocess.core import bed_centroid, radial_index  # noqa: E402
@@ -242,8 +242,7 @@ def run_one(name: str, scene_name: str, overrides: dict, workdir: Path,
 
 
 #: DEM references: scene -> its DEM case folder (cases/dem.py, docs/dem.md)
-DEM_REFERENCES = {"scaled_size": ROOT / "cases" / "scaled_size_dem",
-                  "scaled_density": ROOT / "cases" / "scaled_density_dem"}
+DEM_REFERENCES = {scene: ROOT / "cases" / dem for scene, dem in dem_references().items()}
 
 
 def dem_rows(workdir: Path, log) -> list[dict]:

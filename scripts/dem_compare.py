@@ -71,6 +71,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from cases.scene import dem_references  # noqa: E402
 from postprocess.bed import BedSampler  # noqa: E402
 from postprocess.compare import compare_fields, phase_fields  # noqa: E402
 from postprocess.core import bed_centroid, fines_and_large, radial_index  # noqa: E402
@@ -81,7 +82,8 @@ from postprocess.report import measure  # noqa: E402
 from postprocess.tables import markdown_table, read_table, write_table  # noqa: E402
 from postprocess.timeseries import steady_state_time  # noqa: E402
 
-SCENES = ("scaled_size", "scaled_density")
+#: the continuum scenes with a DEM reference (the scene table's lammps scenes)
+SCENES = tuple(dem_references())
 RESULTS = ROOT / "docs" / "results"
 #: the table's columns, in order
 COLUMNS = ("scene", "level", "label", "case", "status", "revolutions", "window_rev",
@@ -139,6 +141,15 @@ MULTIFLUID = [
      "run/segregation_study/scaled_density__mixture_theory", "scaled_density"),
     ("multi-fluid, former closures (hindrance lock)",
      "run/segregation_study/scaled_density__former_closures", "scaled_density"),
+    # the fill scenes' materials at size ratio 3: the default, the contact
+    # partition and the weight partition's packing gate
+    ("multi-fluid, default closures",
+     "run/segregation_study/scaled_fill__default_closures__gated_weight_partition", "scaled_fill"),
+    ("multi-fluid, contact partition",
+     "run/segregation_study/scaled_fill__default_closures", "scaled_fill"),
+    ("multi-fluid, weight partition, packing gate",
+     "run/segregation_study/scaled_fill__default_closures__weight_partition__packing_gate",
+     "scaled_fill"),
 ]
 
 def parse_model(text: str) -> ModelCase:

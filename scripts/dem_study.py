@@ -1,6 +1,6 @@
 """DEM reference runs of the scaled scenes: run or resume, coarse-grain, measure, tabulate.
 
-For each DEM scene (default: ``scaled_size_dem``, ``scaled_density_dem``), one
+For each DEM scene (default: the scene table's, ``solver = "lammps"``), one
 at a time: generate ``cases/<scene>`` if missing, build its mesh
 (``Allrun -mesh``), run or resume LAMMPS (``drum-case run``: a run killed
 resumes from its newest restart file), coarse-grain the dumps
@@ -41,10 +41,10 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from cases.dem import dem_steps, describe, wall_grains  # noqa: E402
-from cases.scene import dem_grain_counts, dem_slab_depth, load_scene  # noqa: E402
+from cases.scene import dem_grain_counts, dem_references, dem_slab_depth, load_scene  # noqa: E402
 from postprocess.tables import merge_table, read_table  # noqa: E402
 
-SCENES = ("scaled_size_dem", "scaled_density_dem")
+SCENES = tuple(dem_references().values())
 TABLE = ROOT / "docs" / "results" / "dem_study.csv"
 ARCHIVE = ROOT / "docs" / "results" / "dem"
 #: a DEM case's coarse-grained fields of every written time, in its archive folder

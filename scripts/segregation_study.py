@@ -56,7 +56,7 @@ import numpy as np
 
 from cases.restart import restore_or_start_over
 from cases.run import run_case, written_times
-from cases.scene import load_scene
+from cases.scene import dem_references, load_scene
 from cases.study import Study, add_arguments
 from postprocess.io import CaseError, DrumCase, run_status, series_gaps
 from postprocess.tables import markdown_table, read_table
@@ -215,6 +215,24 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "fill 10 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
     "fill 15 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
     "fill 20 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
+    # the default on the coarse and the fine mesh (two ranks pay off at 21824
+    # cells, benchmarks.md), and the scaled drum's sensitivity to kappa under it
+    "default closures, 1364 cells, gated weight partition": (GATED_WEIGHT, 1400),
+    "default closures, 21824 cells, gated weight partition": (
+        GATED_WEIGHT | {"n_procs": 2}, 22000),
+    "scaled drum, default closures, gated weight partition, kappa 0.5": (
+        GATED_WEIGHT | {"segregation_kappa": 0.5}, 2000),
+    "scaled drum, default closures, gated weight partition, kappa 2": (
+        GATED_WEIGHT | {"segregation_kappa": 2.0}, 2000),
+    # the fill scenes' light fines and heavy large grains at size ratio 3,
+    # whose DEM (scaled_fill_dem) judges the partitions where size and
+    # density drive apart
+    "scaled fill, default closures": ({}, 2000),
+    "scaled fill, default closures, gated weight partition": (GATED_WEIGHT, 2000),
+    "scaled fill, default closures, weight partition, packing gate": (PACKED_WEIGHT, 2000),
+    # the grains' mu(I) under the default, at the step it needs
+    "calibrated drum, default closures, gated weight partition, maxCo 0.5": (
+        GRAINS_MU_I | GATED_WEIGHT | {"max_co": 0.5, "max_delta_t": 2e-3}, 2000),
     # the weight partition gated by the solids fraction (gate packing)
     "default closures, 5456 cells, weight partition, packing gate": (PACKED_WEIGHT, 5500),
     "scaled drum, default closures, weight partition, packing gate": (PACKED_WEIGHT, 2000),
@@ -235,6 +253,7 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
 }
 #: a variant's name prefix -> its scene (every other variant runs the size scene)
 SCENE_PREFIXES = {"scaled drum": "scaled_size", "calibrated drum": "scaled_size",
+                  "scaled fill": "scaled_fill",
                   "scaled density": "scaled_density",
                   "density scene": "density", "fill 10 %": "fill10", "fill 15 %": "fill15",
                   "fill 20 %": "fill20"}
@@ -266,7 +285,7 @@ def variant_scene(name: str, cells: int, revolutions: float):
 
 #: the scenes with a DEM reference: their archives keep the last
 #: revolution's velocities too, for scripts/dem_compare.py's surface speed
-DEM_JUDGED = ("scaled_size", "scaled_density")
+DEM_JUDGED = tuple(dem_references())
 
 
 def archive_of(case: Path) -> Path:

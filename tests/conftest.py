@@ -86,19 +86,22 @@ def box_case(tmp: Path, name: str, *, nx: int, ny: int, length: float, height: f
 
 
 def one_step_box(tmp: Path, name: str, fields: dict, *, n: int, scene_name: str,
-                 write_objects: list[str] | None = None, **overrides):
+                 write_objects: list[str] | None = None, steps: int = 1, **overrides):
     """A ``n`` x ``n`` box of a scene after one 1e-10 s step from prescribed fields.
 
     ``fields`` maps a field name of ``0/`` to its internal values; the
     closures evaluated from them are then in the written time, at full
     precision, along with ``write_objects`` (registered fields the solver
-    does not write itself). Returns a reader ``field(name) -> ndarray``.
+    does not write itself). ``steps`` 2 or more runs that many steps, so
+    that what a step takes from the previous one's ``correct()`` (the
+    kinetic pressures) is set. Returns a reader ``field(name) -> ndarray``
+    of the last step.
     """
     from foamlib import FoamFieldFile, FoamFile
 
     case = box_case(tmp, name, nx=n, ny=n, length=0.05, height=0.05, scene_name=scene_name,
                     write_format="ascii", n_outer_correctors=1, adjust_time_step=False,
-                    delta_t=1e-10, end_time=1e-10, write_interval=1e-10, **overrides)
+                    delta_t=1e-10, end_time=steps * 1e-10, write_interval=1e-10, **overrides)
     for field, values in fields.items():
         with FoamFieldFile(case / "0" / field) as f:
             f.internal_field = values

@@ -19,7 +19,7 @@ from scipy.spatial import cKDTree
 
 from cases.dem import (dem_steps, dump_files, generate_dem, hertz_restitution, restart_files,
                        tsuji_alpha, tsuji_input, wall_grains)
-from cases.scene import SceneError, dem_grain_counts, dem_slab_depth, load_scene
+from cases.scene import SceneError, dem_grain_counts, dem_references, dem_slab_depth, load_scene
 from conftest import requires_lammps, requires_openfoam, run
 from postprocess.coarse_grain import read_dump
 
@@ -53,7 +53,7 @@ def test_bad_dem_parameters_are_named(override, key):
 
 
 def test_scaled_scenes_froude_and_counts():
-    for name in ("scaled_size_dem", "scaled_density_dem"):
+    for name in dem_references().values():
         s = load_scene(name)
         assert s.froude == pytest.approx(5e-3, rel=0.01)
         assert s.solver == "lammps" and s.fill_definition == "volume"

@@ -42,8 +42,8 @@ FORMER_PAIR = {"solid_drag_model": "solidSolidSyamlal", "solid_hindrance_coeffic
                "segregation_stress_fraction": "none", "collisional_pressure": "phase"}
 
 
-def closure_run(tmp: Path, name: str, **overrides):
-    """One 1e-10 s step from prescribed fields; returns (solids, field)."""
+def closure_run(tmp: Path, name: str, steps: int = 1, **overrides):
+    """``steps`` 1e-10 s steps from prescribed fields; returns (solids, field)."""
     n = N * N
     rng = np.random.default_rng(7)
     # Total solids from dilute to past alphaMinFriction; compositions 10-90 %.
@@ -57,7 +57,7 @@ def closure_run(tmp: Path, name: str, **overrides):
               "Theta.large": rng.uniform(1e-4, 1e-2, n), "U.small": u_small, "U.large": u_large}
     # Different densities, so that a denominator with rho_l twice shows.
     field = one_step_box(
-        tmp, name, fields, n=N, scene_name="size",
+        tmp, name, fields, n=N, scene_name="size", steps=steps,
         write_objects=[f"{q}.{p}" for q in ("gs0", "Ps", "pf", "lambda", "kappa")
                        for p in ("small", "large")] + ["Kd.smallAndLarge"],
         phases=[{"name": "small", "diameter": 175e-6, "density": 1760.0, "fraction": 0.5},

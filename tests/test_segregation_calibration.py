@@ -79,7 +79,8 @@ def test_at_the_critical_support_the_push_vanishes():
 
 @pytest.mark.parametrize("scene_name, pair", [("size", "size scene"), ("scaled_size", "scaled drum"),
                                               ("density", "density scene"),
-                                              ("scaled_density", "scaled density")])
+                                              ("scaled_density", "scaled density"),
+                                              ("scaled_fill", "scaled fill")])
 def test_the_scene_table_runs_each_scene_at_its_grains_fit(scene_name, pair):
     """The scenes' c_d is their grains' fit to two figures (the fill scenes keep the size scene's)."""
     from cases.scene import load_scene

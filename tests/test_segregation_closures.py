@@ -147,6 +147,26 @@ def test_a_gate_sieves_only_under_enduring_contact(tmp_path, closure_case, gate)
     assert np.all(force[written == 0] == 0)
 
 
+def test_the_frictional_gate_is_the_frictional_share_of_the_contact_pressure(tmp_path):
+    """Two steps, so that the contact pressure holds the kinetic pressures
+    P_s of the first step's correct() (the prescribed Theta): the gate
+    pf/(pf + sum P_s) then takes values between 0 and 1, as in a flowing
+    layer, and the written gate is that share, to 1e-6."""
+    _, field = closure_run(tmp_path, "frictional2", steps=2, **DENSE,
+                           segregation_stress_fraction="sizeRatioPower", segregation_kappa=1.3,
+                           segregation_shear_rate=0.0, remixing_coefficient=0.0,
+                           segregation_mixture_pressure=False,
+                           segregation_pressure_gradient="weight", segregation_gate="frictional")
+    pf = field("pf.small") + field("pf.large")
+    kinetic = field("Ps.small") + field("Ps.large")
+    pressure = field(f"pContact.{PAIR}")
+    _close(pressure, pf + kinetic, "pContact = pf + sum P_s")
+    expected = np.where(pressure > 0, pf / np.where(pressure > 0, pressure, 1.0), 0.0)
+    written = field(f"sieveGate.{LIFT_PAIR}")
+    _close(written, expected, "frictional gate")
+    assert ((written > 0.05) & (written < 0.95)).sum() >= 3, "the gate takes values between 0 and 1"
+
+
 def test_a_drum_from_rest_starts_under_the_segregation_force(tmp_path):
     """The scaled drum from rest, 0.01 s, with the partition force ungated.
 
