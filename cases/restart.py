@@ -27,7 +27,9 @@ solver's own logs, the older times and ``processor*`` folders are left out
 
 from __future__ import annotations
 
+import hashlib
 import json
+import shutil
 import tarfile
 from pathlib import Path
 
@@ -166,12 +168,38 @@ def restore(archive: Path, case: Path) -> float:
     return times[-1] if times else 0.0
 
 
-def on_disk_or_restored(case: Path, archive: Path, workdir: Path) -> Path:
-    """``case`` when it is on disk, else ``archive`` restored (once) into ``workdir/<case name>``.
+#: in a restored copy: the SHA-256 of the archive it was restored from
+RESTORED_FROM = ".restored_from"
 
-    For measuring a run another checkout made: a restored copy found in
-    ``workdir`` is used as it is. Without either, ``case`` itself (the
-    caller says it is missing).
+
+def restored_copy(archive: Path, target: Path) -> Path:
+    """``archive`` restored into ``target``, once for each content of the archive.
+
+    ``target`` holds a restored copy only: a copy of the same archive
+    content (its :data:`RESTORED_FROM` stamp) is used as it is; a copy of an
+    earlier content (a run since extended and packed again), or one without
+    a stamp, is removed and restored again, so that it is never measured
+    for the archive of today.
+    """
+    archive, target = Path(archive), Path(target)
+    digest = hashlib.sha256(archive.read_bytes()).hexdigest()
+    stamp = target / RESTORED_FROM
+    if (target / "scene.json").exists() and stamp.exists() and stamp.read_text().strip() == digest:
+        return target
+    if target.exists():
+        print(f"{target.name}: a copy of an earlier {archive.name}; restored again", flush=True)
+        shutil.rmtree(target)
+    restore(archive, target)
+    stamp.write_text(digest + "\n")
+    return target
+
+
+def on_disk_or_restored(case: Path, archive: Path, workdir: Path) -> Path:
+    """``case`` when it is on disk, else ``archive`` restored into ``workdir/<case name>``.
+
+    For measuring a run another checkout made (:func:`restored_copy`: a copy
+    is restored again when the archive has changed). Without either,
+    ``case`` itself (the caller says it is missing).
     """
     case = Path(case)
     if (case / "scene.json").exists() or not Path(archive).exists():
@@ -179,8 +207,7 @@ def on_disk_or_restored(case: Path, archive: Path, workdir: Path) -> Path:
     restored = Path(workdir) / case.name
     if not (restored / "scene.json").exists():
         print(f"{case.name}: not on disk; restored from {archive}", flush=True)
-        restore(archive, restored)
-    return restored
+    return restored_copy(archive, restored)
 
 
 def scene_changes(archive: Path, scene: Scene, ignore: tuple[str, ...] = ()) -> list[str]:

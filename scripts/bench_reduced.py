@@ -55,7 +55,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from cases.generate import generate  # noqa: E402
-from cases.restart import restore  # noqa: E402
+from cases.restart import restored_copy  # noqa: E402
 from cases.scene import dem_references, load_scene  # noqa: E402
 from cases.variants import case_folder  # noqa: E402
 from postprocess.compare import compare  # noqa: E402
@@ -154,10 +154,7 @@ def full_reference(scene: str, workdir: Path, which: str = "study"
     ``docs/results/<scene>/``, under the closures of its day).
     """
     if which == "default" and default_archive(scene).exists():
-        case_dir = default_case(workdir, scene)
-        if not (case_dir / "scene.json").exists():
-            restore(default_archive(scene), case_dir)
-        case = DrumCase(case_dir)
+        case = DrumCase(restored_copy(default_archive(scene), default_case(workdir, scene)))
         times = reference_times(case)
         return case, measures(case, times), (f"full run under the default"
                                              f" ({case_folder(Path(), DEFAULT_RUNS[scene]).name}),"
@@ -165,10 +162,7 @@ def full_reference(scene: str, workdir: Path, which: str = "study"
     folder = RESULTS / scene
     archive = folder / "restart.tar.xz"
     if archive.exists():
-        case_dir = workdir / f"full_{scene}"
-        if not (case_dir / "scene.json").exists():
-            restore(archive, case_dir)
-        case = DrumCase(case_dir)
+        case = DrumCase(restored_copy(archive, workdir / f"full_{scene}"))
         times = reference_times(case)
         return case, measures(case, times), f"full run {over(times)}"
     summary = json.loads((folder / "summary.json").read_text())

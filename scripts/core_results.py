@@ -56,14 +56,10 @@ FILLS = ("fill10", "fill15", "fill20")
 
 
 def restored(scene: str, work: Path) -> DrumCase:
-    """The archived run of ``scene``, restored into ``work`` unless it is there already."""
-    from cases.restart import restore
+    """The archived run of ``scene``, restored into ``work`` (again when the archive changed)."""
+    from cases.restart import restored_copy
 
-    case = work / scene
-    if not (case / "scene.json").exists():
-        print(f"{scene}: restoring {RESULTS / scene / 'restart.tar.xz'} into {case}", flush=True)
-        restore(RESULTS / scene / "restart.tar.xz", case)
-    return DrumCase(case)
+    return DrumCase(restored_copy(RESULTS / scene / "restart.tar.xz", work / scene))
 
 
 def measure_archived(case: DrumCase, out: Path) -> dict:

@@ -142,3 +142,29 @@ def test_a_decomposed_case_is_reconstructed_before_packing(tmp_path):
     with tarfile.open(pack(case, tmp_path / "restart.tar.xz")) as tar:
         names = set(tar.getnames())
     assert "0.2/alpha.small" in names and not any(n.startswith("processor") for n in names)
+
+
+def _archive(path, text):
+    """A small archive of a case: its scene record and one written time."""
+    src = path.parent / f"src_{path.stem}"
+    (src / "1").mkdir(parents=True, exist_ok=True)
+    (src / "scene.json").write_text("{}")
+    (src / "1" / "alpha.small").write_text(text)
+    with tarfile.open(path, "w:xz") as tar:
+        for member in ("scene.json", "1"):
+            tar.add(src / member, arcname=member)
+    return path
+
+
+def test_a_restored_copy_is_restored_again_when_its_archive_changes(tmp_path):
+    from cases.restart import restored_copy
+
+    archive = _archive(tmp_path / "run.tar.xz", "two revolutions")
+    copy = restored_copy(archive, tmp_path / "copy")
+    assert (copy / "1" / "alpha.small").read_text() == "two revolutions"
+    (copy / "measured").write_text("kept")
+    assert (restored_copy(archive, copy) / "measured").exists(), "the same archive: kept"
+    _archive(archive, "four revolutions")        # the run extended and packed again
+    again = restored_copy(archive, copy)
+    assert (again / "1" / "alpha.small").read_text() == "four revolutions"
+    assert not (again / "measured").exists()
