@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """The continuum levels against the DEM on the scaled drum: a table and a figure (issue 22, item 3).
 
-Each model case of scene ``scaled_size`` or ``scaled_density`` is compared
-with the DEM case of the same scene, ``cases/<scene>_dem`` (coarse-grained
+Each model case of a scene with a DEM reference (:data:`SCENES`:
+``scaled_size``, ``scaled_density``, ``scaled_fill``) is compared with the
+DEM case of the same scene, ``cases/<scene>_dem`` (coarse-grained
 onto the same 2025-cell mesh, docs/dem.md). The default model cases are the
 multi-fluid runs of :data:`MULTIFLUID` (a case not on disk is restored
 from ``segregation_study.py``'s archive into ``--workdir``, whose last
 revolution is then the window; without either it is reported as
-missing) and four reduced runs the script makes (or
+missing) and two reduced runs a scene the script makes (or
 extends, or finds done) in ``--workdir`` (default ``run/dem_compare``):
 each scene with the analytic kinematics and with the DEM case's own (its
 last revolution's mean flow), 8 writes a revolution, to the first of them

@@ -8,7 +8,9 @@ docs/segregation.md), the variant of ``scripts/segregation_study.py`` that
 runs it gives, from the study's table (``docs/results/segregation_study.csv``):
 
 - ``RI``: the radial index about the bed's centroid over the first and over
-  the last revolution run (its number in brackets);
+  the last revolution run (its number in brackets, or its span where the
+  run stopped part-way), and the run's status
+  when it did not finish (diverged, interrupted);
 - ``Lacey``: the Lacey index over the last revolution run;
 - ``large grains below 0.2``: the large grains' share of their volume where
   the solids fraction is below 0.2, from ``docs/results/dilute_share.csv``
@@ -93,6 +95,12 @@ def dem_means(folder: Path) -> tuple[dict[int, float], dict[int, float]]:
     return ri, lacey
 
 
+def _revolution_label(run: float) -> str:
+    """The last revolution of a run of ``run`` revolutions: its number, or the span of a part one."""
+    whole = round(run)
+    return str(whole) if abs(run - whole) < 0.01 else f"{run - 1:.2f}-{run:.2f}"
+
+
 def _by_revolution(values: dict[int, float], fmt: str) -> str:
     """Revolutions 1, 2 and the last of ``values``, as ``value (revolution)``."""
     if not values:
@@ -122,9 +130,13 @@ def table() -> list[dict[str, str]]:
             if row is None:
                 ri[partition] = lacey[partition] = "-"
             else:
-                last = round(float(row["revolutions"]))
-                ri[partition] = _by_revolution(
-                    {1: float(row["ri_first_rev"]), last: float(row["ri_last_rev"])}, "+.3f")
+                run = float(row["revolutions"])
+                last = _revolution_label(run)
+                ri[partition] = f"{float(row['ri_first_rev']):+.3f} (1)"
+                if run > 1.01:
+                    ri[partition] += f", {float(row['ri_last_rev']):+.3f} ({last})"
+                if row.get("status", "finished") != "finished":
+                    ri[partition] += f"; {row['status']} at {run:.2f} rev"
                 lacey[partition] = f"{float(row['lacey_last_rev']):.3f} ({last})"
             share = spray.get(variants.get(partition, ""))
             below[partition] = "-" if share is None else f"{100 * share:.1f} %"

@@ -230,6 +230,13 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "scaled fill, default closures": ({}, 2000),
     "scaled fill, default closures, gated weight partition": (GATED_WEIGHT, 2000),
     "scaled fill, default closures, weight partition, packing gate": (PACKED_WEIGHT, 2000),
+    # the same under a 5e-3 s cap on the step (at the scenes' 1e-2 s it diverges)
+    "scaled fill, default closures, weight partition, packing gate, 5e-3 s cap": (
+        PACKED_WEIGHT | {"max_delta_t": 5e-3}, 2000),
+    # and without the composition part of the phase pressure taken back (an
+    # explicit anti-diffusion of the composition, the suspect of the divergence)
+    "scaled fill, default closures, weight partition, packing gate, the solver's phase pressure": (
+        PACKED_WEIGHT | {"segregation_mixture_pressure": False}, 2000),
     # the grains' mu(I) under the default, at the step it needs
     "calibrated drum, default closures, gated weight partition, maxCo 0.5": (
         GRAINS_MU_I | GATED_WEIGHT | {"max_co": 0.5, "max_delta_t": 2e-3}, 2000),

@@ -23,9 +23,12 @@ def test_every_variant_of_the_table_is_one_of_the_study():
 
 def test_the_cells_come_from_the_study_the_spray_and_the_dem(tmp_path, monkeypatch):
     gated = pt.ROWS["scaled drum"][0]["weight, frictional gate"]
+    packed = pt.ROWS["scaled drum"][0]["weight, packing gate"]
     _write(tmp_path / "segregation_study.csv",
-           [{"variant": gated, "revolutions": "5.0000001", "ri_first_rev": "0.085",
-             "ri_last_rev": "0.365", "lacey_last_rev": "0.69"}])
+           [{"variant": gated, "status": "finished", "revolutions": "5.0000001",
+             "ri_first_rev": "0.085", "ri_last_rev": "0.365", "lacey_last_rev": "0.69"},
+            {"variant": packed, "status": "diverged", "revolutions": "1.5",
+             "ri_first_rev": "0.155", "ri_last_rev": "0.351", "lacey_last_rev": "0.66"}])
     _write(tmp_path / "dilute_share.csv", [{"variant": gated, "large_below_0.2": "0.06"}])
     dem = tmp_path / "dem" / pt.ROWS["scaled drum"][1]
     dem.mkdir(parents=True)
@@ -39,6 +42,7 @@ def test_the_cells_come_from_the_study_the_spray_and_the_dem(tmp_path, monkeypat
     ri = rows["scaled drum, RI (revolution)"]
     assert ri["weight, frictional gate"] == "+0.085 (1), +0.365 (5)"
     assert ri["contact partition"] == "-"
+    assert ri["weight, packing gate"] == "+0.155 (1), +0.351 (0.50-1.50); diverged at 1.50 rev"
     assert ri["DEM"] == "+0.160 (1), +0.390 (2), +0.410 (3)"
     lacey = rows["scaled drum, Lacey (revolution)"]
     assert lacey["weight, frictional gate"] == "0.690 (5)"
