@@ -116,22 +116,22 @@ class ModelCase:
 
 #: the multi-fluid cases compared by default: (label, path under the
 #: repository, scene); the scaled_size default is segregation_study's run of
-#: the scene's closures (the gated weight partition), the former closures'
-#: run is run/scaled_size
+#: the scene's closures (the partition of the contact pressure's gradient),
+#: the former closures' run is run/scaled_size
 MULTIFLUID = [
     ("multi-fluid, default closures",
-     "run/segregation_study/scaled_drum__default_closures__gated_weight_partition",
-     "scaled_size"),
-    # the former default: the partition of the contact pressure's gradient
-    ("multi-fluid, contact partition",
      "run/segregation_study/scaled_drum__default_closures__sieving_above_1_s",
      "scaled_size"),
-    ("multi-fluid, contact partition without the shear gate",
+    # the partition of the weight, gated to enduring contacts (the default for a day)
+    ("multi-fluid, gated weight partition",
+     "run/segregation_study/scaled_drum__default_closures__gated_weight_partition",
+     "scaled_size"),
+    ("multi-fluid, default closures without the shear gate",
      "run/segregation_study/scaled_drum__dense_closures__mixture_collisional_pressure",
      "scaled_size"),
     ("multi-fluid, former closures (hindrance lock)", "run/scaled_size", "scaled_size"),
     # the default with the grains' own mu(I) (scene scaled_size_calibrated)
-    ("multi-fluid, contact partition, the grains' mu(I)",
+    ("multi-fluid, default closures, the grains' mu(I)",
      "run/segregation_study/calibrated_drum__default_closures", "scaled_size"),
     # the density scenes' default: the size scenes' closures, which at one
     # diameter are the mixture-theory variant, at their grains' fitted c_d
@@ -142,12 +142,12 @@ MULTIFLUID = [
      "run/segregation_study/scaled_density__mixture_theory", "scaled_density"),
     ("multi-fluid, former closures (hindrance lock)",
      "run/segregation_study/scaled_density__former_closures", "scaled_density"),
-    # the fill scenes' materials at size ratio 3: the default, the contact
-    # partition and the weight partition's packing gate
+    # the fill scenes' materials at size ratio 3: the default, the gated
+    # partition of the weight and its packing gate
     ("multi-fluid, default closures",
-     "run/segregation_study/scaled_fill__default_closures__gated_weight_partition", "scaled_fill"),
-    ("multi-fluid, contact partition",
      "run/segregation_study/scaled_fill__default_closures", "scaled_fill"),
+    ("multi-fluid, gated weight partition",
+     "run/segregation_study/scaled_fill__default_closures__gated_weight_partition", "scaled_fill"),
     ("multi-fluid, weight partition, packing gate",
      "run/segregation_study/scaled_fill__default_closures__weight_partition__packing_gate",
      "scaled_fill"),

@@ -215,15 +215,6 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "fill 10 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
     "fill 15 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
     "fill 20 %, default closures, gated weight partition": (GATED_WEIGHT, 5500),
-    # the default on the coarse and the fine mesh (two ranks pay off at 21824
-    # cells, benchmarks.md), and the scaled drum's sensitivity to kappa under it
-    "default closures, 1364 cells, gated weight partition": (GATED_WEIGHT, 1400),
-    "default closures, 21824 cells, gated weight partition": (
-        GATED_WEIGHT | {"n_procs": 2}, 22000),
-    "scaled drum, default closures, gated weight partition, kappa 0.5": (
-        GATED_WEIGHT | {"segregation_kappa": 0.5}, 2000),
-    "scaled drum, default closures, gated weight partition, kappa 2": (
-        GATED_WEIGHT | {"segregation_kappa": 2.0}, 2000),
     # the fill scenes' light fines and heavy large grains at size ratio 3,
     # whose DEM (scaled_fill_dem) judges the partitions where size and
     # density drive apart
@@ -237,9 +228,6 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     # explicit anti-diffusion of the composition, the suspect of the divergence)
     "scaled fill, default closures, weight partition, packing gate, the solver's phase pressure": (
         PACKED_WEIGHT | {"segregation_mixture_pressure": False}, 2000),
-    # the grains' mu(I) under the default, at the step it needs
-    "calibrated drum, default closures, gated weight partition, maxCo 0.5": (
-        GRAINS_MU_I | GATED_WEIGHT | {"max_co": 0.5, "max_delta_t": 2e-3}, 2000),
     # the weight partition gated by the solids fraction (gate packing)
     "default closures, 5456 cells, weight partition, packing gate": (PACKED_WEIGHT, 5500),
     "scaled drum, default closures, weight partition, packing gate": (PACKED_WEIGHT, 2000),
@@ -273,10 +261,10 @@ STUDY = Study({name: overrides for name, (overrides, _) in VARIANTS.items()})
 
 
 #: the stress partition of every variant that names none: the contact
-#: pressure's gradient, ungated, the scene table's until the gated partition
-#: of the weight replaced it; the variants called "default closures" are the
-#: scene table's other closures under it, those called "gated weight
-#: partition" the scene table's own
+#: pressure's gradient, ungated, the scene table's (for a day the gated
+#: partition of the weight, the variants called "gated weight partition",
+#: replaced it); the variants called "default closures" are the scene
+#: table's closures under it
 CONTACT = {"segregation_pressure_gradient": "contact", "segregation_gate": "none"}
 
 
