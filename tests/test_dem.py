@@ -287,3 +287,13 @@ def test_dem_case_is_coarse_grained_onto_its_mesh_and_reported(tmp_path, monkeyp
     assert DrumCase(restored).times() == c.times()
     assert np.array_equal(DrumCase(restored).field("U.heavy", scene.write_interval),
                           c.field("U.heavy", scene.write_interval))
+
+
+def test_each_dem_scene_judges_the_scene_it_inherits_its_grains_from():
+    """dem_references: every lammps scene, under the continuum scene whose drum and grains it runs."""
+    references = dem_references()
+    assert {"scaled_size", "scaled_density", "scaled_fill"} <= set(references)
+    for continuum, dem in references.items():
+        a, b = load_scene(continuum), load_scene(dem)
+        assert b.solver == "lammps" and a.solver != "lammps"
+        assert (a.drum_diameter, a.fill, a.rpm, a.phases) == (b.drum_diameter, b.fill, b.rpm, b.phases)
