@@ -120,15 +120,13 @@ def over(times: list[float]) -> str:
     return f"mean over t = {times[0]:g}-{times[-1]:g} s ({len(times)} times)"
 
 
-#: the full runs the reduced level is measured against: scene -> its
-#: variant of scripts/segregation_study.py, whose case is packed with
-#: ``drum-case pack CASE -o docs/results/segregation/<case folder>.tar.xz``;
-#: the gated partition of the weight's (the default for a day), run to 4
-#: revolutions, where the default's own fill runs are 2 and not steady
-DEFAULT_RUNS = {"size": "default closures, 5456 cells, gated weight partition",
-                "fill10": "fill 10 %, default closures, gated weight partition",
-                "fill15": "fill 15 %, default closures, gated weight partition",
-                "fill20": "fill 20 %, default closures, gated weight partition"}
+#: the full runs under the bidisperse default: scene -> its variant of
+#: scripts/segregation_study.py, whose case is packed with ``drum-case pack
+#: CASE -o docs/results/segregation/<case folder>.tar.xz``
+DEFAULT_RUNS = {"size": "default closures, 5456 cells",
+                "fill10": "fill 10 %, default closures",
+                "fill15": "fill 15 %, default closures",
+                "fill20": "fill 20 %, default closures"}
 #: the references ``--reference`` chooses from
 REFERENCES = ("default", "study")
 
@@ -158,7 +156,7 @@ def full_reference(scene: str, workdir: Path, which: str = "study"
     if which == "default" and default_archive(scene).exists():
         case = DrumCase(restored_copy(default_archive(scene), default_case(workdir, scene)))
         times = reference_times(case)
-        return case, measures(case, times), (f"full run"
+        return case, measures(case, times), (f"full run under the default"
                                              f" ({case_folder(Path(), DEFAULT_RUNS[scene]).name}),"
                                              f" {over(times)}")
     folder = RESULTS / scene
