@@ -14,9 +14,8 @@ Examples
 
 from __future__ import annotations
 
-import math
-
 import json
+import math
 import os
 from dataclasses import dataclass
 from functools import cached_property

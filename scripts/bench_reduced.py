@@ -139,10 +139,10 @@ def default_archive(scene: str) -> Path:
 def default_case(workdir: Path, scene: str) -> Path:
     """Where :func:`full_reference` restores ``scene``'s run under the default.
 
-    Named by the run's case, so that a run restored under an earlier
-    default is not taken for the current one.
+    A copy of another archive (an earlier default's run, or this one's
+    before it was extended) is restored again (:func:`cases.restart.restored_copy`).
     """
-    return workdir / f"default_{case_folder(Path(), DEFAULT_RUNS[scene]).name}"
+    return workdir / f"default_{scene}"
 
 
 def full_reference(scene: str, workdir: Path, which: str = "study"

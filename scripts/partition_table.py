@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import sys
 from pathlib import Path
 
@@ -38,36 +39,37 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from postprocess.tables import markdown_table, write_table  # noqa: E402
+from segregation_study import VARIANTS  # noqa: E402
 
 RESULTS = ROOT / "docs" / "results"
-PARTITIONS = ("contact partition", "weight, ungated", "weight, frictional gate",
-              "weight, packing gate")
+#: partition -> what its variants' names add to a scene's contact-partition variant
+SUFFIXES = {"contact partition": "", "weight, ungated": ", weight partition",
+            "weight, frictional gate": ", gated weight partition",
+            "weight, packing gate": ", weight partition, packing gate"}
+PARTITIONS = tuple(SUFFIXES)
+#: scene -> (its contact-partition variant, the DEM scene that judges it or ""; the
+#: scaled drum's contact variant is its own, the others' variants add the suffix to
+#: "<scene's prefix>, default closures")
+SCENES = {"size": ("default closures, 5456 cells", ""),
+          "scaled drum": ("scaled drum, default closures", "scaled_size_dem"),
+          "fill 10 %": ("fill 10 %, default closures", ""),
+          "scaled fill": ("scaled fill, default closures", "scaled_fill_dem")}
+#: the contact-partition variant where it is not the base name's
+CONTACT_VARIANTS = {"scaled drum": "scaled drum, default closures, sieving above 1/s"}
+
+
+def _variants(scene: str) -> dict[str, str]:
+    """``{partition: its variant}`` of a scene, those that the study has."""
+    base = SCENES[scene][0]
+    named = {partition: base + suffix for partition, suffix in SUFFIXES.items()}
+    if scene in CONTACT_VARIANTS:
+        named["contact partition"] = CONTACT_VARIANTS[scene]
+    return {partition: name for partition, name in named.items() if name in VARIANTS}
+
+
 #: scene -> ({partition: its variant}, the DEM scene that judges it or "")
 ROWS: dict[str, tuple[dict[str, str], str]] = {
-    "size": ({"contact partition": "default closures, 5456 cells",
-              "weight, ungated": "default closures, 5456 cells, weight partition",
-              "weight, frictional gate": "default closures, 5456 cells, gated weight partition",
-              "weight, packing gate":
-                  "default closures, 5456 cells, weight partition, packing gate"}, ""),
-    "scaled drum": ({"contact partition": "scaled drum, default closures, sieving above 1/s",
-                     "weight, ungated": "scaled drum, default closures, weight partition",
-                     "weight, frictional gate":
-                         "scaled drum, default closures, gated weight partition",
-                     "weight, packing gate":
-                         "scaled drum, default closures, weight partition, packing gate"},
-                    "scaled_size_dem"),
-    "fill 10 %": ({"contact partition": "fill 10 %, default closures",
-                   "weight, ungated": "fill 10 %, default closures, weight partition",
-                   "weight, frictional gate": "fill 10 %, default closures, gated weight partition",
-                   "weight, packing gate":
-                       "fill 10 %, default closures, weight partition, packing gate"}, ""),
-    "scaled fill": ({"contact partition": "scaled fill, default closures",
-                     "weight, frictional gate":
-                         "scaled fill, default closures, gated weight partition",
-                     "weight, packing gate":
-                         "scaled fill, default closures, weight partition, packing gate"},
-                    "scaled_fill_dem"),
-}
+    scene: (_variants(scene), dem) for scene, (_, dem) in SCENES.items()}
 
 
 def study_rows(path: Path | None = None) -> dict[str, dict[str, str]]:
@@ -132,7 +134,8 @@ def table() -> list[dict[str, str]]:
             else:
                 run = float(row["revolutions"])
                 last = _revolution_label(run)
-                ri[partition] = f"{float(row['ri_first_rev']):+.3f} (1)"
+                first = float(row["ri_first_rev"])      # NaN: a run resumed without its first
+                ri[partition] = "- (1)" if math.isnan(first) else f"{first:+.3f} (1)"
                 if run > 1.01:
                     ri[partition] += f", {float(row['ri_last_rev']):+.3f} ({last})"
                 if row.get("status", "finished") != "finished":

@@ -27,6 +27,10 @@ DENSE = dict(solid_drag_model="solidSolidEffectiveViscosity", solid_drag_cd=CD,
 PAIR = "smallAndLarge"
 #: the segregation force is a lift model of the ordered pair (small in large)
 LIFT_PAIR = "smallInLarge"
+#: the partition term of the weight alone: no shear gate, remixing or phase-pressure correction
+WEIGHT_PARTITION = dict(DENSE, segregation_stress_fraction="sizeRatioPower", segregation_kappa=1.3,
+                        segregation_shear_rate=0.0, remixing_coefficient=0.0,
+                        segregation_mixture_pressure=False, segregation_pressure_gradient="weight")
 
 
 @pytest.fixture(scope="module")
@@ -98,10 +102,7 @@ def test_partition_of_the_weight(tmp_path):
     Without remixing and the phase pressure's correction the written field
     (minus the force on the fines) is the partition term alone, ungated.
     """
-    solids, field = closure_run(tmp_path, "weight", **DENSE, segregation_stress_fraction=
-                                "sizeRatioPower", segregation_kappa=1.3, segregation_shear_rate=0.0,
-                                remixing_coefficient=0.0, segregation_mixture_pressure=False,
-                                segregation_pressure_gradient="weight", segregation_gate="none")
+    solids, field = closure_run(tmp_path, "weight", **WEIGHT_PARTITION, segregation_gate="none")
     small, large = solids
     alpha = small.alpha + large.alpha
     phi = small.alpha / alpha
@@ -121,10 +122,7 @@ def test_a_gate_sieves_only_under_enduring_contact(tmp_path, closure_case, gate)
     alphaMinFriction/2 to 1 at alphaMinFriction in the solids fraction.
     The force is the gate times the ungated one.
     """
-    solids, field = closure_run(tmp_path, gate, **DENSE, segregation_stress_fraction=
-                                "sizeRatioPower", segregation_kappa=1.3, segregation_shear_rate=0.0,
-                                remixing_coefficient=0.0, segregation_mixture_pressure=False,
-                                segregation_pressure_gradient="weight", segregation_gate=gate)
+    solids, field = closure_run(tmp_path, gate, **WEIGHT_PARTITION, segregation_gate=gate)
     small, large = solids
     alpha = small.alpha + large.alpha
     if gate == "frictional":
@@ -152,11 +150,8 @@ def test_the_frictional_gate_is_the_frictional_share_of_the_contact_pressure(tmp
     P_s of the first step's correct() (the prescribed Theta): the gate
     pf/(pf + sum P_s) then takes values between 0 and 1, as in a flowing
     layer, and the written gate is that share, to 1e-6."""
-    _, field = closure_run(tmp_path, "frictional2", steps=2, **DENSE,
-                           segregation_stress_fraction="sizeRatioPower", segregation_kappa=1.3,
-                           segregation_shear_rate=0.0, remixing_coefficient=0.0,
-                           segregation_mixture_pressure=False,
-                           segregation_pressure_gradient="weight", segregation_gate="frictional")
+    _, field = closure_run(tmp_path, "frictional2", steps=2, **WEIGHT_PARTITION,
+                           segregation_gate="frictional")
     pf = field("pf.small") + field("pf.large")
     kinetic = field("Ps.small") + field("Ps.large")
     pressure = field(f"pContact.{PAIR}")
