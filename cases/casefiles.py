@@ -14,11 +14,10 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from cases.scene import Scene, SceneError, from_mapping
+from cases.scene import ROOT, Scene, SceneError, from_mapping
 from mesh.drum_mesh import cell_count
 from postprocess.io import time_folders
 
-ROOT = Path(__file__).resolve().parent.parent
 TEMPLATES = Path(__file__).resolve().parent / "template"
 _PLACEHOLDER = re.compile(r"@([a-z_][a-z0-9_]*)@")
 

@@ -12,13 +12,16 @@ minute, ``friction_angle`` in degrees.
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 SCENES_FILE = Path(__file__).with_name("scenes.toml")
+#: the root that paths in the scene table start from
+ROOT = Path(__file__).resolve().parent.parent
 
 #: "lammps": a DEM reference run of the scene's grains (cases/dem.py)
 SOLVERS = ("twoPhaseEulerFoam", "reactingMultiphaseEulerFoam", "lammps")
@@ -138,6 +141,11 @@ class Scene:
     #: number half-way between sin(friction_angle) and mu2
     friction_angle_fast: float = 60.0
     friction_i0: float = 0.1
+    #: "these grains": a DEM fit of the scene's grains' mu(I), the JSON that
+    #: scripts/dem_rheology.py writes (a path from the repository root). The
+    #: table reader sets friction_angle, friction_angle_fast and friction_i0
+    #: from it, so the fit is written in one place.
+    grains_rheology: str = ""
     #: the pressure the friction acts on, "frictional" (pf) or "total" (pf +
     #: the kinetic-collisional pressure; in twoPhaseEulerFoam muI only)
     friction_pressure: str = "total"
@@ -798,8 +806,43 @@ def table_default_drift(path: Path = SCENES_FILE) -> list[str]:
     return drift
 
 
-def load_table(path: Path = SCENES_FILE) -> dict[str, dict[str, Any]]:
-    """Read a scene table: ``{scene name: merged raw parameters}``."""
+#: the scene parameters a DEM fit of the grains' mu(I) sets, and their rounding
+MU_I_KEYS = {"friction_angle": ("friction_angle", 2), "friction_angle_fast": ("friction_angle_fast", 2),
+             "friction_i0": ("I0", 3)}
+
+
+def grains_mu_i(name: str, values: dict[str, Any]) -> dict[str, float]:
+    """The mu(I) parameters of the fit a scene names in ``grains_rheology``.
+
+    Raises
+    ------
+    SceneError
+        If the scene sets one of those parameters itself, or the fit is
+        missing, unfitted or lacks a parameter.
+    """
+    source = values["grains_rheology"]
+    both = sorted(set(values) & set(MU_I_KEYS))
+    if both:
+        raise SceneError(f"scene '{name}' sets both 'grains_rheology' and '{both[0]}': the fit"
+                         f" sets {', '.join(MU_I_KEYS)}; drop one")
+    path = Path(source) if Path(source).is_absolute() else ROOT / source
+    try:
+        fit = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise SceneError(f"parameter 'grains_rheology' of scene '{name}': no fit at {path}"
+                         " (scripts/dem_rheology.py --scene <its DEM scene> -o <csv> writes"
+                         " it beside the csv)") from None
+    except json.JSONDecodeError as err:
+        raise SceneError(f"parameter 'grains_rheology' of scene '{name}': {path}: {err}") from None
+    if not fit.get("fitted") or any(key not in fit for key, _ in MU_I_KEYS.values()):
+        raise SceneError(f"parameter 'grains_rheology' of scene '{name}': {path} holds no mu(I)"
+                         " fit (too few steady flows?)")
+    return {key: round(float(fit[source_key]), digits)
+            for key, (source_key, digits) in MU_I_KEYS.items()}
+
+
+def _read_table(path: Path) -> dict[str, Any]:
+    """A scene table's TOML, its top-level tables checked."""
     try:
         with open(path, "rb") as fh:
             table = tomllib.load(fh)
@@ -811,12 +854,25 @@ def load_table(path: Path = SCENES_FILE) -> dict[str, dict[str, Any]]:
     if unknown:
         raise SceneError(f"scene table {path}: unknown table '{sorted(unknown)[0]}'"
                          " (only [defaults] and [scenes.NAME])")
+    return table
+
+
+def load_table(path: Path = SCENES_FILE, table: dict[str, Any] | None = None
+               ) -> dict[str, dict[str, Any]]:
+    """Read a scene table: ``{scene name: merged raw parameters}``.
+
+    ``table``, if given, is the table's TOML already read from ``path``.
+    """
+    if table is None:
+        table = _read_table(path)
     defaults = table.get("defaults", {})
     scenes = table.get("scenes", {})
 
     def resolve(name: str, seen: tuple[str, ...]) -> dict[str, Any]:
         """A scene's own values over those of the scene it ``inherits`` from."""
         values = dict(scenes[name])
+        if values.get("grains_rheology"):
+            values = {**values, **grains_mu_i(name, values)}
         parent = values.pop("inherits", None)
         if parent is None:
             return values
@@ -831,6 +887,16 @@ def load_table(path: Path = SCENES_FILE) -> dict[str, dict[str, Any]]:
     return {name: {**defaults, **resolve(name, (name,))} for name in scenes}
 
 
+def _derived(path: Path, marks: Callable[[dict[str, Any], dict[str, Any]], bool]
+             ) -> dict[str, str]:
+    """``{scene: the scene that inherits from it}`` for the inheriting scenes
+    that ``marks(own values, merged values)``, in the table's order."""
+    table = _read_table(path)
+    raw = table.get("scenes", {})
+    return {raw[name]["inherits"]: name for name, values in load_table(path, table).items()
+            if "inherits" in raw[name] and marks(raw[name], values)}
+
+
 def dem_references(path: Path = SCENES_FILE) -> dict[str, str]:
     """``{continuum scene: its DEM scene}``, in the table's order.
 
@@ -838,10 +904,13 @@ def dem_references(path: Path = SCENES_FILE) -> dict[str, str]:
     from gives it its drum, grains, fill and speed, and is the continuum
     scene it judges.
     """
-    with open(path, "rb") as fh:
-        raw = tomllib.load(fh).get("scenes", {})
-    return {raw[name]["inherits"]: name for name, values in load_table(path).items()
-            if values.get("solver") == "lammps" and "inherits" in raw[name]}
+    return _derived(path, lambda own, merged: merged.get("solver") == "lammps")
+
+
+def grains_scenes(path: Path = SCENES_FILE) -> dict[str, str]:
+    """``{scene: the same scene with its grains' measured mu(I)}``: the scenes
+    that inherit from it and set ``grains_rheology`` themselves."""
+    return _derived(path, lambda own, merged: bool(own.get("grains_rheology")))
 
 
 def load_scene(name: str, path: Path = SCENES_FILE, **overrides: Any) -> Scene:

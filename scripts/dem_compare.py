@@ -72,7 +72,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from cases.scene import dem_references  # noqa: E402
+from cases.scene import dem_references, grains_scenes  # noqa: E402
 from postprocess.bed import BedSampler  # noqa: E402
 from postprocess.compare import compare_fields, phase_fields  # noqa: E402
 from postprocess.core import bed_centroid, fines_and_large, radial_index  # noqa: E402
@@ -112,6 +112,9 @@ class ModelCase:
     path: Path
     scene: str
     level: str = ""
+    #: the scene a run made here is generated from, when not ``scene`` (the
+    #: scene with its grains' mu(I), compared with ``scene``'s DEM)
+    source: str = ""
 
 
 #: the multi-fluid cases compared by default: (label, path under the
@@ -392,11 +395,15 @@ def model_row(model: ModelCase, m: Measured | None, dem: Measured, why: str = ""
 
 # ------------------------------------------------------------ reduced runs
 def reduced_cases(workdir: Path) -> list[ModelCase]:
-    """The default reduced cases: each scene, analytic and the DEM's kinematics."""
-    return [ModelCase(f"reduced, {kind} kinematics", workdir / f"{scene}_{tag}", scene,
-                      "reduced")
-            for scene in SCENES
-            for kind, tag in (("analytic", "analytic"), ("DEM", "from_dem"))]
+    """The default reduced cases: each scene, analytic and the DEM's kinematics,
+    and, analytic, the scene with its grains' mu(I) where the table has one."""
+    cases = [ModelCase(f"reduced, {kind} kinematics", workdir / f"{scene}_{tag}", scene,
+                       "reduced")
+             for scene in SCENES
+             for kind, tag in (("analytic", "analytic"), ("DEM", "from_dem"))]
+    return cases + [ModelCase("reduced, analytic kinematics, the grains' mu(I)",
+                              workdir / f"{grains}_analytic", scene, "reduced", grains)
+                    for scene, grains in grains_scenes().items() if scene in SCENES]
 
 
 def run_reduced_case(model: ModelCase, dem: Path, end_time: float, log, rerun: bool = False
@@ -417,8 +424,8 @@ def run_reduced_case(model: ModelCase, dem: Path, end_time: float, log, rerun: b
     if not (model.path / "scene.json").exists():
         kinematics = ({"reduced_kinematics": "case", "reduced_kinematics_case": _rel(dem)}
                       if model.path.name.endswith("_from_dem") else {})
-        generate(load_scene(model.scene, model="reduced", end_time=end_time,
-                            reduced_steady_tol=0.0,
+        generate(load_scene(model.source or model.scene, model="reduced",
+                            end_time=end_time, reduced_steady_tol=0.0,
                             reduced_writes_per_revolution=REDUCED_WRITES, **kinematics),
                  model.path)
     tic = clock.monotonic()

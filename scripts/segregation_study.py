@@ -78,14 +78,6 @@ FORMER = {"solid_drag_model": "solidSolidSyamlal", "solid_hindrance_coefficient"
 NEW = {"solid_drag_model": "solidSolidEffectiveViscosity", "solid_hindrance_coefficient": 0.0,
        "solid_drag_cd": 0.02, "segregation_stress_fraction": "sizeRatioPower", **PINNED}
 
-#: the mu(I) of the scaled drum's DEM grains: scripts/dem_rheology.py's fit
-#: (docs/results/dem_rheology.json), in the scenes' convention
-_FIT = json.loads((Path(__file__).resolve().parent.parent / "docs" / "results"
-                   / "dem_rheology.json").read_text())
-GRAINS_MU_I = {"friction_angle": round(_FIT["friction_angle"], 2),
-               "friction_angle_fast": round(_FIT["friction_angle_fast"], 2),
-               "friction_i0": round(_FIT["I0"], 3)}
-
 #: the dense-regime drag alone, for the density scenes (eq 7's collisional pressure)
 DENSE_DRAG = {"solid_drag_model": "solidSolidEffectiveViscosity",
               "solid_hindrance_coefficient": 0.0, "solid_drag_cd": 0.02,
@@ -172,10 +164,10 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "scaled drum, default closures, kappa 0.5": ({"segregation_kappa": 0.5}, 2000),
     "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
     # the scaled drum with the mu(I) of its DEM grains (scripts/dem_rheology.py)
-    "calibrated drum, default closures": (GRAINS_MU_I, 2000),
+    "calibrated drum, default closures": ({}, 2000),
     # the same at half the Courant number and a 2e-3 s cap: does the step make it diverge?
     "calibrated drum, default closures, maxCo 0.5": (
-        GRAINS_MU_I | {"max_co": 0.5, "max_delta_t": 2e-3}, 2000),
+        {"max_co": 0.5, "max_delta_t": 2e-3}, 2000),
     # the density scenes (one size: no size-segregation force) under the
     # former closures (the hindrance lock), the dense-regime drag (below) and
     # mixture theory
@@ -247,7 +239,7 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
         DENSE_DRAG | {"collisional_pressure": "mixture"}, None),
 }
 #: a variant's name prefix -> its scene (every other variant runs the size scene)
-SCENE_PREFIXES = {"scaled drum": "scaled_size", "calibrated drum": "scaled_size",
+SCENE_PREFIXES = {"scaled drum": "scaled_size", "calibrated drum": "scaled_size_calibrated",
                   "scaled fill": "scaled_fill",
                   "scaled density": "scaled_density",
                   "density scene": "density", "fill 10 %": "fill10", "fill 15 %": "fill15",

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from cases.scene import load_scene
+from cases.scene import grains_scenes, load_scene, scene_differences
 from conftest import requires_lammps
 from postprocess.coarse_grain import Grains
 
@@ -76,9 +76,10 @@ def test_bad_input_names_the_parameter(capsys):
     assert "window" in capsys.readouterr().err
 
 
-def test_the_calibrated_drum_variant_takes_the_written_fit():
-    """segregation_study's "calibrated drum" runs scaled_size with the fit of
-    docs/results/dem_rheology.json (rounded), the one place it is written."""
+def test_the_calibrated_drum_takes_the_written_fit():
+    """The scene scaled_size_calibrated (and segregation_study's "calibrated
+    drum", which runs it) has the mu(I) of docs/results/dem_rheology.json,
+    rounded, the one place it is written; all else is scaled_size's."""
     from pathlib import Path
 
     from segregation_study import variant_scene
@@ -87,10 +88,14 @@ def test_the_calibrated_drum_variant_takes_the_written_fit():
                       / "dem_rheology.json").read_text())
     scene = variant_scene("calibrated drum, default closures", 1400, 1.0)
     assert fit["fitted"] and fit["scene"] == "scaled_size_dem"
-    assert scene.name == "scaled_size"
+    assert scene.name == "scaled_size_calibrated"
     assert scene.friction_angle == pytest.approx(fit["friction_angle"], abs=0.01)
     assert scene.friction_angle_fast == pytest.approx(fit["friction_angle_fast"], abs=0.01)
     assert scene.friction_i0 == pytest.approx(fit["I0"], abs=0.001)
+    assert scene_differences(load_scene("scaled_size_calibrated"), load_scene("scaled_size"),
+                             ("name",)) == [
+        "friction_angle", "friction_angle_fast", "friction_i0", "grains_rheology", "notes"]
+    assert grains_scenes()["scaled_size"] == "scaled_size_calibrated"
 
 
 @requires_lammps

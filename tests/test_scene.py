@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import re
 
@@ -165,6 +166,34 @@ def test_bad_inherits_is_named(tmp_path, scenes, message):
     path.write_text(scenes)
     with pytest.raises(SceneError, match=message):
         load_table(path)
+
+
+def test_a_scene_of_these_grains_takes_their_fit_and_names_what_is_wrong(tmp_path):
+    """``grains_rheology`` sets the three mu(I) parameters from the fit's JSON,
+    rounded; a scene setting one of them too, a missing file and an unfitted
+    JSON are refused by name."""
+    fit = tmp_path / "fit.json"
+    fit.write_text(json.dumps({"fitted": True, "friction_angle": 21.137,
+                               "friction_angle_fast": 85.541, "I0": 1.11993}))
+    table = tmp_path / "table.toml"
+    base = ('[scenes.a]\nphases = [{ name = "s", diameter = 1e-3, density = 2500.0,'
+            ' fraction = 1.0 }]\n')
+    table.write_text(base + f'[scenes.b]\ninherits = "a"\ngrains_rheology = "{fit}"\n'
+                     '[scenes.c]\ninherits = "b"\nfriction_i0 = 0.5\n')
+    b = load_scene("b", table)
+    assert (b.friction_angle, b.friction_angle_fast, b.friction_i0) == (21.14, 85.54, 1.12)
+    assert load_scene("c", table).friction_i0 == 0.5
+    table.write_text(base + f'[scenes.b]\ninherits = "a"\ngrains_rheology = "{fit}"\n'
+                     'friction_angle = 30.0\n')
+    with pytest.raises(SceneError, match="'grains_rheology' and 'friction_angle'"):
+        load_table(table)
+    table.write_text(base + f'[scenes.b]\ninherits = "a"\ngrains_rheology = "{tmp_path}/no.json"\n')
+    with pytest.raises(SceneError, match="parameter 'grains_rheology'.*no fit"):
+        load_table(table)
+    fit.write_text(json.dumps({"fitted": False}))
+    table.write_text(base + f'[scenes.b]\ninherits = "a"\ngrains_rheology = "{fit}"\n')
+    with pytest.raises(SceneError, match="holds no mu"):
+        load_table(table)
 
 
 def test_virtual_mass_is_off_by_default_and_named_where_unavailable(tmp_path):
