@@ -164,10 +164,10 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "scaled drum, default closures, kappa 0.5": ({"segregation_kappa": 0.5}, 2000),
     "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
     # the scaled drum with the mu(I) of its DEM grains (scripts/dem_rheology.py)
-    "calibrated drum, default closures": ({}, 2000),
-    # the same at half the Courant number and a 2e-3 s cap: does the step make it diverge?
-    "calibrated drum, default closures, maxCo 0.5": (
-        {"max_co": 0.5, "max_delta_t": 2e-3}, 2000),
+    # at the scaled drums' step (maxCo 1, a 1e-2 s cap): the bed sloshes
+    "calibrated drum, default closures": ({"max_co": 1.0, "max_delta_t": 1e-2}, 2000),
+    # the same at its scene's half Courant number and 2e-3 s cap
+    "calibrated drum, default closures, maxCo 0.5": ({}, 2000),
     # the density scenes (one size: no size-segregation force) under the
     # former closures (the hindrance lock), the dense-regime drag (below) and
     # mixture theory

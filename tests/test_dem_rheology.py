@@ -79,7 +79,8 @@ def test_bad_input_names_the_parameter(capsys):
 def test_the_calibrated_drum_takes_the_written_fit():
     """The scene scaled_size_calibrated (and segregation_study's "calibrated
     drum", which runs it) has the mu(I) of docs/results/dem_rheology.json,
-    rounded, the one place it is written; all else is scaled_size's."""
+    rounded, the one place it is written; all else but its smaller step is
+    scaled_size's."""
     from pathlib import Path
 
     from segregation_study import variant_scene
@@ -94,7 +95,8 @@ def test_the_calibrated_drum_takes_the_written_fit():
     assert scene.friction_i0 == pytest.approx(fit["I0"], abs=0.001)
     assert scene_differences(load_scene("scaled_size_calibrated"), load_scene("scaled_size"),
                              ("name",)) == [
-        "friction_angle", "friction_angle_fast", "friction_i0", "grains_rheology", "notes"]
+        "friction_angle", "friction_angle_fast", "friction_i0", "grains_rheology", "max_co",
+        "max_delta_t", "notes"]
     assert grains_scenes()["scaled_size"] == "scaled_size_calibrated"
 
 
