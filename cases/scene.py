@@ -262,6 +262,12 @@ class Scene:
     #: outer corrector's (the last solves to pressure_tolerance), the
     #: smoother and the coarsest level's cells (v1912's default 10)
     pressure_rel_tol: float = 0.01
+    #: reactingMultiphaseEulerFoam: p_rgh's final solver (relTol 0) on the
+    #: last outer corrector only, so that the earlier ones stop at
+    #: pressure_rel_tol (scripts/patches, finalPressureOnFinalIter). v1912
+    #: takes the final solver at every outer corrector's last pressure
+    #: corrector: with n_correctors 1, pressure_rel_tol then never acts
+    relaxed_outer_pressure: bool = False
     pressure_smoother: str = "DIC"
     pressure_coarsest_cells: int = 10
     #: written to PIMPLE, but neither v1912 multiphase Euler solver reads it
@@ -622,6 +628,9 @@ def validate(scene: Scene) -> None:
         raise SceneError("parameter 'isothermal' = true is available with"
                          f" reactingMultiphaseEulerFoam only (pureIsothermalPhaseModel), not"
                          f" {scene.solver}")
+    if scene.relaxed_outer_pressure and scene.solver == "twoPhaseEulerFoam":
+        raise SceneError("parameter 'relaxed_outer_pressure' = true is available with"
+                         " reactingMultiphaseEulerFoam only (the patched solver)")
     if scene.virtual_mass_coefficient and scene.solver != "reactingMultiphaseEulerFoam":
         raise SceneError("parameter 'virtual_mass_coefficient' is available with"
                          f" reactingMultiphaseEulerFoam only, not {scene.solver}")

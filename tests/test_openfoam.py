@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import shutil
 
 import numpy as np
@@ -140,6 +141,42 @@ def test_virtual_mass_is_selected_for_each_solid_in_the_air(coarse_case, tmp_pat
     log = (case / f"log.{scene.solver}").read_text()
     for phase in scene.phases:
         assert f"Selecting virtualMassModel for ({phase.name} in air): constantCoefficient" in log
+
+
+def _p_rgh_solves(log: str) -> list[tuple[float, float]]:
+    """(initial, final) residual of every p_rgh solve of a solver log."""
+    found = re.findall(r"Solving for p_rgh, Initial residual = ([-+.eE0-9]+),"
+                       r" Final residual = ([-+.eE0-9]+)", log)
+    return [(float(a), float(b)) for a, b in found]
+
+
+def test_relaxed_outer_pressure_leaves_the_final_solve_to_the_last_outer_corrector(
+        coarse_case, tmp_path):
+    """v1912 solves p_rgh to the final tolerance at every outer corrector
+    (one pressure corrector: each is a final inner one); with
+    relaxed_outer_pressure (the finalPressureOnFinalIter patch) the first two
+    of three stop near relTol 0.01 of their initial residual, the last still
+    solves to the tolerance."""
+    finals = {}
+    for relaxed in (False, True):
+        scene = load_scene("size", cells=1400, end_time=0.02, write_interval=0.02,
+                           stop_when_steady=False, relaxed_outer_pressure=relaxed)
+        case = generate(scene, tmp_path / str(relaxed))
+        shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+        run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+        assert run_case(case, progress_every=600) == 0
+        log = (case / f"log.{scene.solver}").read_text()
+        assert ("the last outer corrector only" if relaxed else "every outer corrector") in log
+        solves = _p_rgh_solves(log)
+        assert len(solves) % 3 == 0 and solves
+        finals[relaxed] = solves
+    tolerance = 1e-7
+    assert all(final <= tolerance for _, final in finals[False])
+    steps = [finals[True][i:i + 3] for i in range(0, len(finals[True]), 3)]
+    early = [(initial, final) for step in steps for initial, final in step[:2]
+             if initial > 100 * tolerance]
+    assert early and all(final > tolerance and final <= 0.01 * initial for initial, final in early)
+    assert all(step[2][1] <= tolerance for step in steps)
 
 
 @pytest.fixture(scope="module")
