@@ -150,6 +150,17 @@ VARIANTS: dict[str, dict] = {
     "2 outer correctors, 2 pressure correctors": {"n_outer_correctors": 2, "n_correctors": 2},
     # virtual mass of the solids in the air (the scenes have none)
     "virtual mass 0.5": {"virtual_mass_coefficient": 0.5},
+    # issue 25's levers on the bidisperse scenes' step (maxCo 1, the 1e-2 s
+    # cap; under --defaults segregation that is the scene table's own)
+    "maxDeltaT 1e-2, 2 ranks": {"max_delta_t": 1e-2, "n_procs": 2},
+    # p_rgh's relTol 0.01 in the first two outer correctors (v1912 solves
+    # every one to the final tolerance; scripts/patches)
+    "maxDeltaT 1e-2, relaxed outer pressure": {"max_delta_t": 1e-2,
+                                               "relaxed_outer_pressure": True},
+    "maxDeltaT 1e-2, GAMG 100 coarsest cells": {"max_delta_t": 1e-2,
+                                                "pressure_coarsest_cells": 100},
+    "maxDeltaT 1e-2, relaxed outer pressure, 2 ranks": {
+        "max_delta_t": 1e-2, "relaxed_outer_pressure": True, "n_procs": 2},
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: the finest step on the scenes' mesh, while the reference is on a finer
