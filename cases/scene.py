@@ -258,9 +258,10 @@ class Scene:
     #: absolute tolerance of the final p_rgh solve: GAMG stalls at a round-off
     #: floor that grows with the cell count (1000 iterations a solve below it)
     pressure_tolerance: float = 1e-7
-    #: p_rgh's GAMG: the relative tolerance of the solves before the last
-    #: outer corrector's (the last solves to pressure_tolerance), the
-    #: smoother and the coarsest level's cells (v1912's default 10)
+    #: p_rgh's GAMG: the relative tolerance of the solves that are not a
+    #: final one (with one pressure corrector v1912 makes every outer
+    #: corrector's solve final, unless relaxed_outer_pressure), the smoother
+    #: and the coarsest level's cells (v1912's default 10)
     pressure_rel_tol: float = 0.01
     #: reactingMultiphaseEulerFoam: p_rgh's final solver (relTol 0) on the
     #: last outer corrector only, so that the earlier ones stop at
@@ -820,34 +821,51 @@ MU_I_KEYS = {"friction_angle": ("friction_angle", 2), "friction_angle_fast": ("f
              "friction_i0": ("I0", 3)}
 
 
-def grains_mu_i(name: str, values: dict[str, Any]) -> dict[str, float]:
-    """The mu(I) parameters of the fit a scene names in ``grains_rheology``.
+def grains_mu_i(name: str, source: str) -> dict[str, float]:
+    """The mu(I) parameters of the fit at ``source`` (``grains_rheology``), rounded.
 
     Raises
     ------
     SceneError
-        If the scene sets one of those parameters itself, or the fit is
-        missing, unfitted or lacks a parameter.
+        Naming ``grains_rheology`` when the fit is missing, unreadable,
+        unfitted or lacks a parameter.
     """
-    source = values["grains_rheology"]
-    both = sorted(set(values) & set(MU_I_KEYS))
-    if both:
-        raise SceneError(f"scene '{name}' sets both 'grains_rheology' and '{both[0]}': the fit"
-                         f" sets {', '.join(MU_I_KEYS)}; drop one")
     path = Path(source) if Path(source).is_absolute() else ROOT / source
+    where = f"parameter 'grains_rheology' of scene '{name}'"
     try:
         fit = json.loads(path.read_text())
     except FileNotFoundError:
-        raise SceneError(f"parameter 'grains_rheology' of scene '{name}': no fit at {path}"
-                         " (scripts/dem_rheology.py --scene <its DEM scene> -o <csv> writes"
-                         " it beside the csv)") from None
-    except json.JSONDecodeError as err:
-        raise SceneError(f"parameter 'grains_rheology' of scene '{name}': {path}: {err}") from None
-    if not fit.get("fitted") or any(key not in fit for key, _ in MU_I_KEYS.values()):
-        raise SceneError(f"parameter 'grains_rheology' of scene '{name}': {path} holds no mu(I)"
-                         " fit (too few steady flows?)")
-    return {key: round(float(fit[source_key]), digits)
-            for key, (source_key, digits) in MU_I_KEYS.items()}
+        raise SceneError(f"{where}: no fit at {path} (scripts/dem_rheology.py --scene <its DEM"
+                         " scene> -o <csv> writes it beside the csv)") from None
+    except (OSError, ValueError) as err:
+        raise SceneError(f"{where}: {path}: {err}") from None
+    try:
+        if not isinstance(fit, dict) or not fit.get("fitted"):
+            raise ValueError
+        return {key: round(float(fit[source_key]), digits)
+                for key, (source_key, digits) in MU_I_KEYS.items()}
+    except (KeyError, TypeError, ValueError):
+        raise SceneError(f"{where}: {path} holds no mu(I) fit (too few steady flows?)") from None
+
+
+def _grains_keys(name: str, inherited: dict[str, Any], own: dict[str, Any]) -> dict[str, Any]:
+    """A scene's own values over its parent's, with the rule of ``grains_rheology``.
+
+    A scene that sets ``grains_rheology`` takes the three mu(I) parameters
+    from the fit (:func:`load_scene` reads it), so it may not set them too,
+    and those it inherits are dropped; a scene that inherits the key may set
+    them only after setting ``grains_rheology = ""``.
+    """
+    mu_keys = sorted(set(own) & set(MU_I_KEYS))
+    if own.get("grains_rheology") and mu_keys:
+        raise SceneError(f"scene '{name}' sets both 'grains_rheology' and '{mu_keys[0]}': the"
+                         f" fit sets {', '.join(MU_I_KEYS)}; drop one")
+    if mu_keys and inherited.get("grains_rheology") and "grains_rheology" not in own:
+        raise SceneError(f"scene '{name}' sets '{mu_keys[0]}' but inherits 'grains_rheology'"
+                         " (its mu(I) from a fit): set grains_rheology = \"\" with it")
+    if own.get("grains_rheology"):
+        inherited = {k: v for k, v in inherited.items() if k not in MU_I_KEYS}
+    return {**inherited, **own}
 
 
 def _read_table(path: Path) -> dict[str, Any]:
@@ -880,18 +898,16 @@ def load_table(path: Path = SCENES_FILE, table: dict[str, Any] | None = None
     def resolve(name: str, seen: tuple[str, ...]) -> dict[str, Any]:
         """A scene's own values over those of the scene it ``inherits`` from."""
         values = dict(scenes[name])
-        if values.get("grains_rheology"):
-            values = {**values, **grains_mu_i(name, values)}
         parent = values.pop("inherits", None)
         if parent is None:
-            return values
+            return _grains_keys(name, {}, values)
         if parent not in scenes:
             raise SceneError(f"scene table {path}: scene '{name}' inherits from unknown"
                              f" scene '{parent}'")
         if parent in seen:
             raise SceneError(f"scene table {path}: 'inherits' loops: {' -> '.join(seen)}"
                              f" -> {parent}")
-        return {**resolve(parent, (*seen, parent)), **values}
+        return _grains_keys(name, resolve(parent, (*seen, parent)), values)
 
     return {name: {**defaults, **resolve(name, (name,))} for name in scenes}
 
@@ -902,8 +918,16 @@ def _derived(path: Path, marks: Callable[[dict[str, Any], dict[str, Any]], bool]
     that ``marks(own values, merged values)``, in the table's order."""
     table = _read_table(path)
     raw = table.get("scenes", {})
-    return {raw[name]["inherits"]: name for name, values in load_table(path, table).items()
-            if "inherits" in raw[name] and marks(raw[name], values)}
+    derived: dict[str, str] = {}
+    for name, values in load_table(path, table).items():
+        if "inherits" not in raw[name] or not marks(raw[name], values):
+            continue
+        parent = raw[name]["inherits"]
+        if parent in derived:
+            raise SceneError(f"scene table {path}: scenes '{derived[parent]}' and '{name}' both"
+                             f" derive from '{parent}' in the same way; keep one")
+        derived[parent] = name
+    return derived
 
 
 def dem_references(path: Path = SCENES_FILE) -> dict[str, str]:
@@ -927,4 +951,7 @@ def load_scene(name: str, path: Path = SCENES_FILE, **overrides: Any) -> Scene:
     table = load_table(path)
     if name not in table:
         raise SceneError(f"no scene '{name}' in {path} (known: {', '.join(sorted(table))})")
-    return from_mapping(name, {**table[name], **overrides})
+    values = _grains_keys(name, table[name], overrides)
+    if values.get("grains_rheology"):
+        values.update(grains_mu_i(name, values["grains_rheology"]))
+    return from_mapping(name, values)

@@ -32,7 +32,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from cases.scene import Scene, SceneError
+from cases.scene import ROOT, Scene, SceneError
 from postprocess.indices import BED_THRESHOLD
 from reduced import closures
 from reduced.grid import Raster, coarsen, drum_rasters, write_poly_mesh
@@ -40,7 +40,6 @@ from reduced.kinematics import (Kinematics, analytic, from_case, run_surface_ang
                                 segment_geometry)
 from reduced.transport import Problem, raster_problem
 
-ROOT = Path(__file__).resolve().parent.parent
 #: steady-state checks per revolution
 CHECKS_PER_REVOLUTION = 40
 #: share of the half chord L taken as delta0 when the scene sets none

@@ -133,9 +133,10 @@ MULTIFLUID = [
      "run/segregation_study/scaled_drum__dense_closures__mixture_collisional_pressure",
      "scaled_size"),
     ("multi-fluid, former closures (hindrance lock)", "run/scaled_size", "scaled_size"),
-    # the default with the grains' own mu(I) (scene scaled_size_calibrated)
+    # the default with the grains' own mu(I), at its scene's smaller step
+    # (scaled_size_calibrated)
     ("multi-fluid, default closures, the grains' mu(I)",
-     "run/segregation_study/calibrated_drum__default_closures", "scaled_size"),
+     "run/segregation_study/calibrated_drum__default_closures__maxCo_0_5", "scaled_size"),
     # the density scenes' default: the size scenes' closures, which at one
     # diameter are the mixture-theory variant, at their grains' fitted c_d
     # (0.63), and at the scaled size drum's (0.2)
@@ -174,6 +175,8 @@ def parse_model(text: str) -> ModelCase:
     folder = folder if folder.is_absolute() else ROOT / folder
     if (folder / "scene.json").exists():
         scene = DrumCase(folder).scene["name"]
+        # a scene with its grains' mu(I) is judged by its parent's DEM
+        scene = {grains: parent for parent, grains in grains_scenes().items()}.get(scene, scene)
     else:
         scene = max((s for s in SCENES if folder.name.startswith(s)), key=len, default="")
     if scene not in SCENES:

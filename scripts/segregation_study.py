@@ -78,6 +78,9 @@ FORMER = {"solid_drag_model": "solidSolidSyamlal", "solid_hindrance_coefficient"
 NEW = {"solid_drag_model": "solidSolidEffectiveViscosity", "solid_hindrance_coefficient": 0.0,
        "solid_drag_cd": 0.02, "segregation_stress_fraction": "sizeRatioPower", **PINNED}
 
+#: the scaled drums' step control, which scaled_size_calibrated halves
+_SCALED_STEP = {key: getattr(load_scene("scaled_size"), key) for key in ("max_co", "max_delta_t")}
+
 #: the dense-regime drag alone, for the density scenes (eq 7's collisional pressure)
 DENSE_DRAG = {"solid_drag_model": "solidSolidEffectiveViscosity",
               "solid_hindrance_coefficient": 0.0, "solid_drag_cd": 0.02,
@@ -164,8 +167,8 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "scaled drum, default closures, kappa 0.5": ({"segregation_kappa": 0.5}, 2000),
     "scaled drum, default closures, kappa 2": ({"segregation_kappa": 2.0}, 2000),
     # the scaled drum with the mu(I) of its DEM grains (scripts/dem_rheology.py)
-    # at the scaled drums' step (maxCo 1, a 1e-2 s cap): the bed sloshes
-    "calibrated drum, default closures": ({"max_co": 1.0, "max_delta_t": 1e-2}, 2000),
+    # at the scaled drums' step: the bed sloshes
+    "calibrated drum, default closures": (_SCALED_STEP, 2000),
     # the same at its scene's half Courant number and 2e-3 s cap
     "calibrated drum, default closures, maxCo 0.5": ({}, 2000),
     # the density scenes (one size: no size-segregation force) under the

@@ -143,11 +143,11 @@ def test_virtual_mass_is_selected_for_each_solid_in_the_air(coarse_case, tmp_pat
         assert f"Selecting virtualMassModel for ({phase.name} in air): constantCoefficient" in log
 
 
-def _p_rgh_solves(log: str) -> list[tuple[float, float]]:
-    """(initial, final) residual of every p_rgh solve of a solver log."""
+def _p_rgh_solves(log: str) -> list[tuple[float, float, int]]:
+    """(initial residual, final residual, iterations) of every p_rgh solve of a solver log."""
     found = re.findall(r"Solving for p_rgh, Initial residual = ([-+.eE0-9]+),"
-                       r" Final residual = ([-+.eE0-9]+)", log)
-    return [(float(a), float(b)) for a, b in found]
+                       r" Final residual = ([-+.eE0-9]+), No Iterations (\d+)", log)
+    return [(float(a), float(b), int(n)) for a, b, n in found]
 
 
 def test_relaxed_outer_pressure_leaves_the_final_solve_to_the_last_outer_corrector(
@@ -155,9 +155,10 @@ def test_relaxed_outer_pressure_leaves_the_final_solve_to_the_last_outer_correct
     """v1912 solves p_rgh to the final tolerance at every outer corrector
     (one pressure corrector: each is a final inner one); with
     relaxed_outer_pressure (the finalPressureOnFinalIter patch) the first two
-    of three stop near relTol 0.01 of their initial residual, the last still
-    solves to the tolerance."""
-    finals = {}
+    of three stop at relTol 0.01 of their initial residual, in fewer
+    iterations; the last still solves to the tolerance."""
+    tolerance = 1e-7
+    early: dict[bool, list[tuple[float, float, int]]] = {}
     for relaxed in (False, True):
         scene = load_scene("size", cells=1400, end_time=0.02, write_interval=0.02,
                            stop_when_steady=False, relaxed_outer_pressure=relaxed)
@@ -168,15 +169,16 @@ def test_relaxed_outer_pressure_leaves_the_final_solve_to_the_last_outer_correct
         log = (case / f"log.{scene.solver}").read_text()
         assert ("the last outer corrector only" if relaxed else "every outer corrector") in log
         solves = _p_rgh_solves(log)
-        assert len(solves) % 3 == 0 and solves
-        finals[relaxed] = solves
-    tolerance = 1e-7
-    assert all(final <= tolerance for _, final in finals[False])
-    steps = [finals[True][i:i + 3] for i in range(0, len(finals[True]), 3)]
-    early = [(initial, final) for step in steps for initial, final in step[:2]
-             if initial > 100 * tolerance]
-    assert early and all(final > tolerance and final <= 0.01 * initial for initial, final in early)
-    assert all(step[2][1] <= tolerance for step in steps)
+        assert solves and len(solves) % 3 == 0
+        steps = [solves[i:i + 3] for i in range(0, len(solves), 3)]
+        assert all(step[2][1] <= tolerance for step in steps)
+        early[relaxed] = [solve for step in steps for solve in step[:2]]
+    assert all(final <= tolerance for _, final, _ in early[False])
+    # solves that start far above the tolerance stop at relTol, well above it
+    far = [(initial, final) for initial, final, _ in early[True] if initial > 1e4 * tolerance]
+    assert far and all(tolerance < final <= 0.01 * initial for initial, final in far)
+    mean_iterations = {k: np.mean([n for _, _, n in v]) for k, v in early.items()}
+    assert mean_iterations[True] < 0.5 * mean_iterations[False]
 
 
 @pytest.fixture(scope="module")

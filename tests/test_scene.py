@@ -170,30 +170,47 @@ def test_bad_inherits_is_named(tmp_path, scenes, message):
 
 def test_a_scene_of_these_grains_takes_their_fit_and_names_what_is_wrong(tmp_path):
     """``grains_rheology`` sets the three mu(I) parameters from the fit's JSON,
-    rounded; a scene setting one of them too, a missing file and an unfitted
-    JSON are refused by name."""
+    rounded, in the table and as an override; setting one of them beside it
+    is refused (a child must drop the key first); a missing, unreadable or
+    unfitted fit is refused by name, for that scene alone."""
     fit = tmp_path / "fit.json"
     fit.write_text(json.dumps({"fitted": True, "friction_angle": 21.137,
                                "friction_angle_fast": 85.541, "I0": 1.11993}))
     table = tmp_path / "table.toml"
     base = ('[scenes.a]\nphases = [{ name = "s", diameter = 1e-3, density = 2500.0,'
-            ' fraction = 1.0 }]\n')
-    table.write_text(base + f'[scenes.b]\ninherits = "a"\ngrains_rheology = "{fit}"\n'
-                     '[scenes.c]\ninherits = "b"\nfriction_i0 = 0.5\n')
-    b = load_scene("b", table)
-    assert (b.friction_angle, b.friction_angle_fast, b.friction_i0) == (21.14, 85.54, 1.12)
-    assert load_scene("c", table).friction_i0 == 0.5
-    table.write_text(base + f'[scenes.b]\ninherits = "a"\ngrains_rheology = "{fit}"\n'
-                     'friction_angle = 30.0\n')
-    with pytest.raises(SceneError, match="'grains_rheology' and 'friction_angle'"):
-        load_table(table)
-    table.write_text(base + f'[scenes.b]\ninherits = "a"\ngrains_rheology = "{tmp_path}/no.json"\n')
-    with pytest.raises(SceneError, match="parameter 'grains_rheology'.*no fit"):
-        load_table(table)
-    fit.write_text(json.dumps({"fitted": False}))
-    table.write_text(base + f'[scenes.b]\ninherits = "a"\ngrains_rheology = "{fit}"\n')
-    with pytest.raises(SceneError, match="holds no mu"):
-        load_table(table)
+            ' fraction = 1.0 }]\nfriction_angle = 40.0\n'
+            f'[scenes.b]\ninherits = "a"\ngrains_rheology = "{fit}"\n')
+
+    def mu(scene):
+        return scene.friction_angle, scene.friction_angle_fast, scene.friction_i0
+
+    table.write_text(base + '[scenes.d]\ninherits = "b"\ngrains_rheology = ""\nfriction_i0 = 0.5\n')
+    assert mu(load_scene("b", table)) == (21.14, 85.54, 1.12)
+    assert mu(load_scene("d", table)) == (36.0, 60.0, 0.5)
+    assert mu(load_scene("a", table, grains_rheology=str(fit))) == (21.14, 85.54, 1.12)
+    assert mu(load_scene("b", table, grains_rheology="", friction_angle=30.0))[0] == 30.0
+    with pytest.raises(SceneError, match="'friction_angle' but inherits 'grains_rheology'"):
+        load_scene("b", table, friction_angle=30.0)
+    for extra, message in (
+            ('[scenes.c]\ninherits = "b"\nfriction_i0 = 0.5\n', "inherits 'grains_rheology'"),
+            (f'[scenes.c]\ninherits = "a"\ngrains_rheology = "{fit}"\nfriction_angle = 30.0\n',
+             "'grains_rheology' and 'friction_angle'")):
+        table.write_text(base + extra)
+        with pytest.raises(SceneError, match=message):
+            load_table(table)
+    table.write_text(base)
+    for content, message in ((None, "no fit"), ("{", "fit.json: Expecting"),
+                             (json.dumps({"fitted": False}), "holds no mu"),
+                             (json.dumps([1, 2]), "holds no mu"),
+                             (json.dumps({"fitted": True, "friction_angle": None,
+                                          "friction_angle_fast": 80.0, "I0": 1.0}),
+                              "holds no mu")):
+        fit.unlink(missing_ok=True)
+        if content is not None:
+            fit.write_text(content)
+        assert load_scene("a", table).friction_angle == 40.0
+        with pytest.raises(SceneError, match=f"parameter 'grains_rheology'.*{message}"):
+            load_scene("b", table)
 
 
 def test_virtual_mass_is_off_by_default_and_named_where_unavailable(tmp_path):
