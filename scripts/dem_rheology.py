@@ -22,8 +22,9 @@ a step of ``dem_time_step_fraction`` of the contact time):
   it (z, ``--width`` large diameters), the scene's grains in its volume
   shares, a layer of about ``--depth`` mean diameters at a solids fraction
   of 0.6, placed at random above the base and left to fall;
-- a rough base: a square lattice of frozen large grains (their gaps hold the
-  small grains) over a smooth plane;
+- a rough base over a smooth plane: a square lattice of frozen large grains
+  (their gaps hold the small grains), or with ``--base random`` a disordered
+  monolayer of them, for grains of one size, which order on the lattice;
 - gravity tilted by theta; ``--time`` s of flow, the profiles averaged over
   the last ``--window`` s from dumps every ``--dump-interval`` s.
 
@@ -84,6 +85,8 @@ class Chute:
     length: float          # along the flow [m]
     width: float           # across it [m]
     depth: float           # the layer's depth at PACKING [m]
+    #: the frozen base: "lattice" (a square lattice) or "random" (a disordered monolayer)
+    base: str = "lattice"
 
     @property
     def d_large(self) -> float:
@@ -101,13 +104,44 @@ class Chute:
                 for p in self.scene.phases]
 
 
-def base_grains(chute: Chute) -> np.ndarray:
-    """Centres of the frozen base: a square lattice of large grains at y = 0."""
+#: the bases a chute can have (``--base``)
+BASES = ("lattice", "random")
+
+
+def base_grains(chute: Chute, seed: int = 0) -> np.ndarray:
+    """Centres of the frozen base of large grains.
+
+    ``lattice``: a square lattice of touching grains at y = 0. Grains of one
+    size can lock into its pockets in ordered layers that slide over each
+    other: an ordered base orders a monodisperse flow (Silbert, Grest,
+    Plimpton and Levine 2002, Phys. Fluids 14:2637), which is why Silbert et
+    al. 2001 (Phys. Rev. E 64:051302) measure on a random base.
+    ``random``: a disordered monolayer, random sequential addition of
+    non-overlapping grains with centres at heights 0 to d/2, periodic along
+    and across the flow, until 20000 tries in a row fail.
+    """
     d = chute.d_large
-    nx, nz = round(chute.length / d), round(chute.width / d)
-    x, z = np.meshgrid((np.arange(nx) + 0.5) * chute.length / nx,
-                       (np.arange(nz) + 0.5) * chute.width / nz, indexing="ij")
-    return np.column_stack([x.ravel(), np.zeros(x.size), z.ravel()])
+    if chute.base == "lattice":
+        nx, nz = round(chute.length / d), round(chute.width / d)
+        x, z = np.meshgrid((np.arange(nx) + 0.5) * chute.length / nx,
+                           (np.arange(nz) + 0.5) * chute.width / nz, indexing="ij")
+        return np.column_stack([x.ravel(), np.zeros(x.size), z.ravel()])
+    rng = np.random.default_rng(seed + 1)
+    placed: list[np.ndarray] = []
+    failures = 0
+    while failures < 20000:
+        p = np.array([chute.length * rng.random(), 0.5 * d * rng.random(),
+                      chute.width * rng.random()])
+        if placed:
+            dd = np.array(placed) - p
+            dd[:, 0] -= chute.length * np.round(dd[:, 0] / chute.length)
+            dd[:, 2] -= chute.width * np.round(dd[:, 2] / chute.width)
+            if np.any(np.einsum("ij,ij->i", dd, dd) < d * d):
+                failures += 1
+                continue
+        placed.append(p)
+        failures = 0
+    return np.array(placed)
 
 
 def random_layer(chute: Chute, seed: int) -> tuple[np.ndarray, np.ndarray, float]:
@@ -151,7 +185,7 @@ def write_input(chute: Chute, angle: float, folder: Path, time: float, dump_inte
     scene = chute.scene
     folder.mkdir(parents=True, exist_ok=True)
     centres, kinds, top = random_layer(chute, seed)
-    base = base_grains(chute)
+    base = base_grains(chute, seed)
     n_types = len(scene.phases) + 1
     rho_max = max(p.density for p in scene.phases)
     lines = [f"LAMMPS data file: an inclined-plane flow of scene {scene.name}"
@@ -330,6 +364,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--margin", type=float, default=2.0,
                         help="slices this many mean diameters from base and surface are left out")
     parser.add_argument("--seed", type=int, default=12345)
+    parser.add_argument("--base", choices=BASES, default="lattice",
+                        help="the frozen base (random for grains of one size, which"
+                             " crystallize on the lattice)")
     parser.add_argument("--workdir", type=Path, default=Path("run/dem_rheology"))
     parser.add_argument("--measure-only", action="store_true",
                         help="run nothing: measure the flows of --workdir again")
@@ -345,10 +382,11 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"parameter 'angles': {a} deg is not in (0, 60)")
     scene = load_scene(args.scene)
     d_l = max(p.diameter for p in scene.phases)
-    chute = Chute(scene, args.length * d_l, args.width * d_l, args.depth * mean_diameter(scene))
+    chute = Chute(scene, args.length * d_l, args.width * d_l, args.depth * mean_diameter(scene),
+                  args.base)
     print(f"{args.scene}: {sum(chute.counts())} grains ({', '.join(f'{n} of {p.name}' for n, p in zip(chute.counts(), scene.phases))}),"
           f" a layer of {1e3 * chute.depth:.1f} mm on a {1e3 * chute.length:.0f} x"
-          f" {1e3 * chute.width:.0f} mm base", flush=True)
+          f" {1e3 * chute.width:.0f} mm {chute.base} base", flush=True)
     rows = []
     for angle in args.angles:
         folder = args.workdir / f"angle_{angle:g}"

@@ -76,6 +76,29 @@ def test_bad_input_names_the_parameter(capsys):
     assert "window" in capsys.readouterr().err
 
 
+def test_a_random_base_is_a_disordered_monolayer_without_overlaps():
+    """--base random: frozen grains that do not overlap (across the periodic
+    sides too), centred at 0 to d/2, covering the base more than a jammed
+    random disk packing's half; the lattice is one grain per d x d."""
+    from dem_rheology import Chute, base_grains
+
+    scene = load_scene("scaled_density_dem")
+    d = max(p.diameter for p in scene.phases)
+    chute = Chute(scene, 12 * d, 6 * d, 12 * d, "random")
+    base = base_grains(chute, seed=7)
+    assert np.all((base[:, 1] >= 0) & (base[:, 1] <= 0.5 * d))
+    dd = base[:, None, :] - base[None, :, :]
+    dd[..., 0] -= chute.length * np.round(dd[..., 0] / chute.length)
+    dd[..., 2] -= chute.width * np.round(dd[..., 2] / chute.width)
+    gaps = np.sqrt(np.einsum("ijk,ijk->ij", dd, dd))[np.triu_indices(len(base), 1)]
+    assert gaps.min() >= d * (1 - 1e-12)
+    coverage = len(base) * math.pi * d**2 / 4 / (chute.length * chute.width)
+    assert coverage > 0.5
+    assert len({round(y / d, 3) for y in base[:, 1]}) > len(base) // 2
+    lattice = base_grains(Chute(scene, 12 * d, 6 * d, 12 * d))
+    assert len(lattice) == 72 and np.all(lattice[:, 1] == 0)
+
+
 def test_the_calibrated_drum_takes_the_written_fit():
     """The scene scaled_size_calibrated (and segregation_study's "calibrated
     drum", which runs it) has the mu(I) of docs/results/dem_rheology.json,
