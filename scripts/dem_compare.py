@@ -144,6 +144,9 @@ MULTIFLUID = [
      "run/segregation_study/scaled_density__mixture_theory__c_d_0_63", "scaled_density"),
     ("multi-fluid, default closures, c_d 0.2",
      "run/segregation_study/scaled_density__mixture_theory", "scaled_density"),
+    # the density default with its grains' own mu(I) (scaled_density_calibrated)
+    ("multi-fluid, default closures, the grains' mu(I)",
+     "run/segregation_study/calibrated_density__default_closures", "scaled_density"),
     ("multi-fluid, former closures (hindrance lock)",
      "run/segregation_study/scaled_density__former_closures", "scaled_density"),
     # the fill scenes' materials at size ratio 3: the default, the gated

@@ -171,6 +171,8 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     "calibrated drum, default closures": (_SCALED_STEP, 2000),
     # the same at its scene's half Courant number and 2e-3 s cap
     "calibrated drum, default closures, maxCo 0.5": ({}, 2000),
+    # the scaled density drum with its DEM grains' mu(I), at the same step
+    "calibrated density, default closures": ({}, 2000),
     # the density scenes (one size: no size-segregation force) under the
     # former closures (the hindrance lock), the dense-regime drag (below) and
     # mixture theory
@@ -243,6 +245,7 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
 }
 #: a variant's name prefix -> its scene (every other variant runs the size scene)
 SCENE_PREFIXES = {"scaled drum": "scaled_size", "calibrated drum": "scaled_size_calibrated",
+                  "calibrated density": "scaled_density_calibrated",
                   "scaled fill": "scaled_fill",
                   "scaled density": "scaled_density",
                   "density scene": "density", "fill 10 %": "fill10", "fill 15 %": "fill15",
