@@ -21,12 +21,13 @@ from postprocess.io import time_folders
 TEMPLATES = Path(__file__).resolve().parent / "template"
 _PLACEHOLDER = re.compile(r"@([a-z_][a-z0-9_]*)@")
 
-#: Scene's defaults until 2026-12-17 where they differ from today's (which
-#: are the scene table's): what a field missing from an older scene.json meant
-_DEFAULTS_BEFORE_2026_12_17 = {
+#: what a field missing from an older scene.json meant, where it differs from
+#: today's default: Scene's defaults until 2026-12-17 (today's are the scene
+#: table's), and the GAMG iteration cap until 2026-12-24 (v1912's own)
+_DEFAULTS_OF_OLDER_RECORDS = {
     "solver": "twoPhaseEulerFoam", "alpha_min_friction": 0.5, "friction_angle": 28.5,
     "face_momentum": False, "frictional_stress_model": "JohnsonJacksonSchaeffer",
-    "friction_i0": 0.279, "friction_pressure": "frictional"}
+    "friction_i0": 0.279, "friction_pressure": "frictional", "pressure_max_iterations": 1000}
 
 
 def foam_text(value: Any) -> str:
@@ -98,7 +99,7 @@ def scene_from_record(record: dict[str, Any]) -> Scene:
     record = {k: v for k, v in record.items() if k != "derived"}
     # a record written before a field existed ran with that field's default
     # of the time, not today's
-    record = {**_DEFAULTS_BEFORE_2026_12_17, **record}
+    record = {**_DEFAULTS_OF_OLDER_RECORDS, **record}
     return from_mapping(record.pop("name"), record)
 
 

@@ -22,6 +22,10 @@ from typing import Any, Callable
 SCENES_FILE = Path(__file__).with_name("scenes.toml")
 #: the root that paths in the scene table start from
 ROOT = Path(__file__).resolve().parent.parent
+#: parameters that bound a solver's work, not the model: a kept or restored
+#: case may differ in them from its scene (it runs with its own), so that a
+#: run resumes when their default changes
+SOLVER_CONTROLS = ("pressure_max_iterations",)
 
 #: "lammps": a DEM reference run of the scene's grains (cases/dem.py)
 SOLVERS = ("twoPhaseEulerFoam", "reactingMultiphaseEulerFoam", "lammps")
@@ -258,6 +262,12 @@ class Scene:
     #: absolute tolerance of the final p_rgh solve: GAMG stalls at a round-off
     #: floor that grows with the cell count (1000 iterations a solve below it)
     pressure_tolerance: float = 1e-7
+    #: p_rgh's GAMG iterations at most (v1912's default: 1000). A solve that
+    #: stalls at the round-off floor above pressure_tolerance (1.3e-7 in a
+    #: scaled drum, 2.2e-7 on 21824 cells) gains nothing after it: 200 leave
+    #: the fields as 1000 do to 1e-10 (docs/benchmarks.md) at a quarter of
+    #: the cost
+    pressure_max_iterations: int = 200
     #: p_rgh's GAMG: the relative tolerance of the solves that are not a
     #: final one (with one pressure corrector v1912 makes every outer
     #: corrector's solve final, unless relaxed_outer_pressure), the smoother
@@ -659,7 +669,7 @@ def validate(scene: Scene) -> None:
               "max_co", "max_delta_t", "write_interval", "air_viscosity", "cells",
               "n_procs", "n_outer_correctors", "n_correctors", "n_alpha_subcycles",
               "monitor_interval", "mesh_ring_progression", "theta_initial", "max_nut",
-              "pressure_tolerance", "pressure_coarsest_cells")
+              "pressure_tolerance", "pressure_coarsest_cells", "pressure_max_iterations")
     if not 0.0 <= scene.pressure_rel_tol < 1.0:
         raise SceneError(f"parameter 'pressure_rel_tol' must lie in [0, 1), got"
                          f" {scene.pressure_rel_tol}")

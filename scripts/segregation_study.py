@@ -56,7 +56,7 @@ import numpy as np
 
 from cases.restart import restore_or_start_over
 from cases.run import run_case, written_times
-from cases.scene import dem_references, load_scene
+from cases.scene import SOLVER_CONTROLS, dem_references, load_scene
 from cases.study import Study, add_arguments
 from postprocess.io import CaseError, DrumCase, run_status, series_gaps
 from postprocess.tables import markdown_table, read_table
@@ -443,7 +443,8 @@ def main(argv: list[str] | None = None) -> int:
             return (measure_variant(name, case, args.early) if case.is_dir() else None), case
         scene = variant_scene(name, args.cells, args.revolutions)
         case = STUDY.case(workdir, name)
-        said = restore_or_start_over(archive_of(case), case, scene, ignore=("end_time",))
+        said = restore_or_start_over(archive_of(case), case, scene,
+                                     ignore=("end_time", *SOLVER_CONTROLS))
         if said:
             print(said, flush=True)
         case = STUDY.prepare(scene, workdir, name, mesh_from)

@@ -234,6 +234,7 @@ def test_pressure_solver_and_outer_loop_settings_reach_fvsolution(tmp_path):
                        / "system" / "fvSolution")
     p = default["solvers"]["p_rgh"]
     assert (p["smoother"], p["nCellsInCoarsestLevel"], p["relTol"]) == ("DIC", 10, 0.01)
+    assert p["maxIter"] == 200  # p_rghFinal takes $p_rgh
     assert "residualControl" not in default["PIMPLE"]
     assert default["PIMPLE"]["finalPressureOnFinalIter"] is False
     tuned = FoamFile(generate(load_scene("size", cells=1400, pressure_smoother="GaussSeidel",
@@ -248,6 +249,6 @@ def test_pressure_solver_and_outer_loop_settings_reach_fvsolution(tmp_path):
     with pytest.raises(SceneError, match="relaxed_outer_pressure"):
         load_scene("monodisperse", solver="twoPhaseEulerFoam", relaxed_outer_pressure=True)
     for key, bad in (("pressure_smoother", "ILU"), ("pressure_rel_tol", 1.5),
-                     ("outer_residual_tolerance", -1.0)):
+                     ("outer_residual_tolerance", -1.0), ("pressure_max_iterations", 0)):
         with pytest.raises(SceneError, match=key):
             load_scene("size", **{key: bad})

@@ -44,9 +44,11 @@ def test_an_older_scene_record_keeps_the_defaults_it_ran_with(tmp_path):
 
     case = generate(load_scene("monodisperse", cells=700), tmp_path / "c")
     record = json.loads((case / "scene.json").read_text())
-    for key in ("face_momentum", "friction_pressure", "friction_i0"):
+    for key in ("face_momentum", "friction_pressure", "friction_i0", "pressure_max_iterations"):
         del record[key]
     (case / "scene.json").write_text(json.dumps(record))
     old = read_scene(case)
     assert (old.face_momentum, old.friction_pressure, old.friction_i0) == (False, "frictional",
                                                                             0.279)
+    # GAMG's cap before it was a parameter: v1912's 1000
+    assert old.pressure_max_iterations == 1000
