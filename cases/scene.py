@@ -22,10 +22,14 @@ from typing import Any, Callable
 SCENES_FILE = Path(__file__).with_name("scenes.toml")
 #: the root that paths in the scene table start from
 ROOT = Path(__file__).resolve().parent.parent
-#: parameters that bound a solver's work, not the model: a kept or restored
-#: case may differ in them from its scene (it runs with its own), so that a
-#: run resumes when their default changes
+#: parameters that bound a solver's work, not the model
 SOLVER_CONTROLS = ("pressure_max_iterations",)
+#: what a kept or restored case may differ in from its scene and still be
+#: resumed for a result (a study's, a sweep's): the end (it runs further)
+#: and the solver controls (it runs with its own, so a run resumes when
+#: their default changes). A benchmark, which measures cost, resumes none
+#: that differ (cases.variants.prepare_case's default).
+RESUMABLE = ("end_time", *SOLVER_CONTROLS)
 
 #: "lammps": a DEM reference run of the scene's grains (cases/dem.py)
 SOLVERS = ("twoPhaseEulerFoam", "reactingMultiphaseEulerFoam", "lammps")
@@ -260,13 +264,14 @@ class Scene:
     #: docs/segregation.md); 1 lets the global bounds alone limit it
     mules_extrema_coeff: float = 0.0
     #: absolute tolerance of the final p_rgh solve: GAMG stalls at a round-off
-    #: floor that grows with the cell count (1000 iterations a solve below it)
+    #: floor that grows with the cell count (pressure_max_iterations a solve
+    #: below it)
     pressure_tolerance: float = 1e-7
     #: p_rgh's GAMG iterations at most (v1912's default: 1000). A solve that
     #: stalls at the round-off floor above pressure_tolerance (1.3e-7 in a
-    #: scaled drum, 2.2e-7 on 21824 cells) gains nothing after it: 200 leave
-    #: the fields as 1000 do to 1e-10 (docs/benchmarks.md) at a quarter of
-    #: the cost
+    #: scaled drum, 2.2e-7 on 21824 cells) gains little after it: with 200
+    #: the solids fractions after 10-20 steps are those of 1000 to 1e-10,
+    #: at a quarter of the cost (docs/benchmarks.md)
     pressure_max_iterations: int = 200
     #: p_rgh's GAMG: the relative tolerance of the solves that are not a
     #: final one (with one pressure corrector v1912 makes every outer

@@ -81,9 +81,11 @@ class Study:
         return case_folder(workdir, name)
 
     def prepare(self, scene: Scene, workdir: Path, name: str,
-                mesh_from: Path | None = None) -> Path:
-        """Generate, mesh and initialise variant ``name``'s case, or keep it to resume."""
-        return prepare_case(scene, self.case(workdir, name), mesh_from)
+                mesh_from: Path | None = None, may_differ: tuple[str, ...] = ("end_time",)
+                ) -> Path:
+        """Generate, mesh and initialise variant ``name``'s case, or keep it to resume
+        (:func:`cases.variants.prepare_case`)."""
+        return prepare_case(scene, self.case(workdir, name), mesh_from, may_differ)
 
     def results(self, output: Path | None, redo: tuple[str, ...] = ("interrupted",)
                 ) -> dict[str, dict]:

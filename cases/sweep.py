@@ -56,7 +56,7 @@ from typing import Any
 
 from cases.batch import NOT_STARTED, run_cases
 from cases.generate import generate, has_results, read_scene
-from cases.scene import Scene, SceneError, from_mapping, load_scene
+from cases.scene import RESUMABLE, Scene, SceneError, from_mapping, load_scene
 from postprocess.io import run_status
 from postprocess.mixing import final_indices
 from postprocess.tables import write_table
@@ -210,8 +210,8 @@ DONE, FAILED = ("finished",), ("failed", "diverged")
 
 
 #: parameters a case may have been run with other values of and still count as the
-#: sweep's (a longer end_time resumes it)
-MAY_DIFFER = ("end_time", "notes")
+#: sweep's (a longer end_time resumes it; a solver control is the case's own)
+MAY_DIFFER = (*RESUMABLE, "notes")
 
 
 def foreign_cases(sweep: Sweep) -> list[str]:

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Iterable
 
 from cases.generate import generate, read_scene
-from cases.scene import SOLVER_CONTROLS, Scene, scene_differences
+from cases.scene import Scene, scene_differences
 
 
 #: The scene table's defaults until 2026-12-15 where they have changed since
@@ -67,7 +67,7 @@ def _mesh_cells(case: Path) -> int:
 
 
 def prepare_case(scene: Scene, case: Path, mesh_from: Path | None = None,
-                 may_differ: tuple[str, ...] = ("end_time", *SOLVER_CONTROLS)) -> Path:
+                 may_differ: tuple[str, ...] = ("end_time",)) -> Path:
     """Generate, mesh and initialise ``case`` for ``scene``, or keep it to resume.
 
     Parameters
@@ -79,8 +79,9 @@ def prepare_case(scene: Scene, case: Path, mesh_from: Path | None = None,
         it is (its written times are resumed by :func:`cases.run.run_case`);
         one generated for another scene is an error, never overwritten.
         Parameters named in ``may_differ`` do not count (the end time: a
-        kept case may be run further; pass the end to ``run_case``; the
-        solver controls: it runs with its own).
+        kept case may be run further; pass the end to ``run_case``).
+        :data:`cases.scene.RESUMABLE` adds the solver controls, for a
+        result that may resume a case run under another default of them.
     mesh_from : Path, optional
         A meshed case whose mesh is copied when it has the same cell count
         and drum diameter (the initial fields are still set for this case).

@@ -59,6 +59,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 import os
 import shutil
@@ -459,7 +460,8 @@ def figure(path: Path, pairs: dict[str, tuple[Measured, list[tuple[ModelCase, Me
     fig, axes = plt.subplots(len(pairs), n_maps + 1, figsize=(3.2 * n_maps + 5.5, 3.9 * len(pairs)),
                              squeeze=False, gridspec_kw={"width_ratios": [1] * n_maps + [1.7]})
     labels = list(dict.fromkeys(model.label for _, models in pairs.values() for model, _ in models))
-    colours = dict(zip(labels, plt.cm.tab10.colors))
+    # tab10's ten colours, again from the first past the tenth label
+    colours = dict(zip(labels, itertools.cycle(plt.cm.tab10.colors)))
     coll = None
     for row, (scene, (dem, models)) in zip(axes, pairs.items()):
         period = dem.case.period

@@ -108,6 +108,14 @@ class Chute:
 BASES = ("lattice", "random")
 
 
+def _periodic_sq_distances(points: np.ndarray, p: np.ndarray, chute: Chute) -> np.ndarray:
+    """Squared distances from ``p`` to ``points``, periodic along (x) and across (z) the flow."""
+    dd = points - p
+    dd[:, 0] -= chute.length * np.round(dd[:, 0] / chute.length)
+    dd[:, 2] -= chute.width * np.round(dd[:, 2] / chute.width)
+    return np.einsum("ij,ij->i", dd, dd)
+
+
 def base_grains(chute: Chute, seed: int = 0) -> np.ndarray:
     """Centres of the frozen base of large grains.
 
@@ -121,27 +129,32 @@ def base_grains(chute: Chute, seed: int = 0) -> np.ndarray:
     and across the flow, until 20000 tries in a row fail.
     """
     d = chute.d_large
+    if chute.base not in BASES:
+        raise ValueError(f"parameter 'base' must be one of {BASES}, got {chute.base!r}")
     if chute.base == "lattice":
         nx, nz = round(chute.length / d), round(chute.width / d)
         x, z = np.meshgrid((np.arange(nx) + 0.5) * chute.length / nx,
                            (np.arange(nz) + 0.5) * chute.width / nz, indexing="ij")
         return np.column_stack([x.ravel(), np.zeros(x.size), z.ravel()])
     rng = np.random.default_rng(seed + 1)
-    placed: list[np.ndarray] = []
-    failures = 0
-    while failures < 20000:
+    # at most one grain per d^2 / (pi/4 ... ) of the base: a dense monolayer's count
+    placed = np.empty((int(4 * chute.length * chute.width / (math.pi * d * d)) + 1, 3))
+    n = failures = 0
+    while failures < 20000 and n < len(placed):
         p = np.array([chute.length * rng.random(), 0.5 * d * rng.random(),
                       chute.width * rng.random()])
-        if placed:
-            dd = np.array(placed) - p
-            dd[:, 0] -= chute.length * np.round(dd[:, 0] / chute.length)
-            dd[:, 2] -= chute.width * np.round(dd[:, 2] / chute.width)
-            if np.any(np.einsum("ij,ij->i", dd, dd) < d * d):
-                failures += 1
-                continue
-        placed.append(p)
+        if n and np.any(_periodic_sq_distances(placed[:n], p, chute) < d * d):
+            failures += 1
+            continue
+        placed[n] = p
+        n += 1
         failures = 0
-    return np.array(placed)
+    return placed[:n]
+
+
+def base_top(chute: Chute, base: np.ndarray) -> float:
+    """The mean height of the base grains' tops, where the layer's depth starts [m]."""
+    return float(np.mean(base[:, 1])) + chute.d_large / 2 if len(base) else chute.d_large / 2
 
 
 def random_layer(chute: Chute, seed: int) -> tuple[np.ndarray, np.ndarray, float]:
@@ -165,10 +178,7 @@ def random_layer(chute: Chute, seed: int) -> tuple[np.ndarray, np.ndarray, float
             for _try in range(100000):
                 p = np.array([chute.length * rng.random(), y0 + r + (top - y0 - 2 * r) * rng.random(),
                               chute.width * rng.random()])
-                dd = placed[:n] - p
-                dd[:, 0] -= chute.length * np.round(dd[:, 0] / chute.length)
-                dd[:, 2] -= chute.width * np.round(dd[:, 2] / chute.width)
-                if np.any(np.einsum("ij,ij->i", dd, dd) < (r + radii[:n]) ** 2):
+                if np.any(_periodic_sq_distances(placed[:n], p, chute) < (r + radii[:n]) ** 2):
                     continue
                 placed[n], radii[n], kinds[n] = p, r, k
                 n += 1
@@ -233,7 +243,7 @@ neigh_modify    delay 0 every 1 check yes exclude type {n_types} {n_types}
 timestep        {dt:.9g}
 fix             integrate flow nve/sphere
 fix             gravity flow gravity {g:.9g} vector {math.sin(th):.12g} {-math.cos(th):.12g} 0
-# a smooth plane under the base's lattice (the centres' plane)
+# a smooth plane under the base (the lattice's centres' plane)
 fix             floor flow wall/gran granular {contact} yplane 0.0 NULL
 compute         ke flow ke
 thermo_style    custom step time c_ke cpuremain
@@ -245,7 +255,8 @@ run             {n_end}
 """)
     (folder / "chute.json").write_text(json.dumps(
         {"angle_deg": angle, "dt": dt, "contact_time": t_c, "n_dump": n_dump, "n_end": n_end,
-         "grains": len(centres), "base_grains": len(base)}, indent=1) + "\n")
+         "grains": len(centres), "base_grains": len(base), "base": chute.base,
+         "base_top": base_top(chute, base)}, indent=1) + "\n")
     return folder / "in.chute"
 
 
@@ -288,9 +299,30 @@ def profiles(chute: Chute, angle: float, dumps: list[Grains]) -> dict[str, np.nd
             "d": d_slice}
 
 
+def written_base(folder: Path, chute: Chute) -> np.ndarray:
+    """The base grains' centres of a flow's data file (the last atom type)."""
+    n_types = len(chute.scene.phases) + 1
+    lines = (folder / "data.chute").read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("Atoms")) + 2
+    rows = [line.split() for line in lines[start:] if line.strip()]
+    return np.array([[float(r[4]), float(r[5]), float(r[6])] for r in rows
+                     if int(r[1]) == n_types]).reshape(-1, 3)
+
+
 def measure(chute: Chute, angle: float, folder: Path, dt: float, window: float,
             margin: float) -> dict:
-    """The flow's row: its state, I over the bulk, the layer's depth and speeds."""
+    """The flow's row: its state, I over the bulk, the layer's depth and speeds.
+
+    Depths are from the base's top (:func:`base_top` of the flow's own base).
+    """
+    base = written_base(folder, chute)
+    # (a flow written before its chute.json named the base: a lattice lies at y = 0)
+    recorded = json.loads((folder / "chute.json").read_text()).get(
+        "base", "lattice" if not np.any(base[:, 1]) else "random")
+    if recorded != chute.base:
+        raise SystemExit(f"dem_rheology: {folder} ran on a {recorded} base; give --base"
+                         f" {recorded}")
+    bottom = base_top(chute, base)
     found = dump_times(folder, dt)
     if not found:
         raise SystemExit(f"dem_rheology: no dumps in {folder} (see log.lammps)")
@@ -305,13 +337,13 @@ def measure(chute: Chute, angle: float, folder: Path, dt: float, window: float,
     prof = profiles(chute, angle, grains)
     solid = prof["phi"] > 0.5 * PACKING
     surface = float(prof["y"][solid].max()) if solid.any() else 0.0
-    bulk = ((prof["y"] > chute.d_large / 2 + margin * chute.d_mean)
+    bulk = ((prof["y"] > bottom + margin * chute.d_mean)
             & (prof["y"] < surface - margin * chute.d_mean) & solid)
     inertial = float(np.median(prof["I"][bulk])) if bulk.any() else math.nan
     return {"angle_deg": angle, "mu": math.tan(math.radians(angle)), "state": state,
             "I": inertial, "I_min": float(np.min(prof["I"][bulk])) if bulk.any() else math.nan,
             "I_max": float(np.max(prof["I"][bulk])) if bulk.any() else math.nan,
-            "bulk_slices": int(bulk.sum()), "depth_mm": 1e3 * (surface - chute.d_large / 2),
+            "bulk_slices": int(bulk.sum()), "depth_mm": 1e3 * (surface - bottom),
             "phi_bulk": float(np.mean(prof["phi"][bulk])) if bulk.any() else math.nan,
             "surface_speed_m_s": float(prof["u"][solid][-1]) if solid.any() else math.nan,
             "mean_speed_first_half": float(first), "mean_speed_second_half": float(second),
@@ -374,6 +406,10 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     require_positive(parser, args, "length", "width", "depth", "time", "window",
                      "dump_interval")
+    for key in ("length", "width"):
+        if getattr(args, key) < 2:
+            parser.error(f"parameter '{key}' ({getattr(args, key)} large diameters) must be 2 or"
+                         " more: a grain would touch its own periodic image")
     if args.window >= args.time:
         parser.error(f"parameter 'window' ({args.window} s) must be shorter than 'time'"
                      f" ({args.time} s)")

@@ -47,7 +47,7 @@ from cases.batch import NOT_STARTED, run_cases
 from cases.generate import generate, parse_overrides, read_scene
 from cases.restart import RestartError, carry_over, restore_scene
 from cases.run import reached_end
-from cases.scene import SceneError, load_scene, load_table
+from cases.scene import SOLVER_CONTROLS, SceneError, load_scene, load_table
 from scene_progress import progress_table
 from study_figures import markdown as study_markdown
 from study_figures import study_figures
@@ -74,7 +74,7 @@ def run_study(scenes: list[str], cases_dir: Path, results: Path, jobs: int = 2,
             scene = load_scene(name, **(overrides or {}))
             if archive.exists():
                 try:
-                    resumed = restore_scene(archive, case, scene)
+                    resumed = restore_scene(archive, case, scene, SOLVER_CONTROLS)
                 except RestartError as err:   # the other scenes go on
                     refused[name] = str(err)
                     print(f"{name}: not run: {err}", file=out, flush=True)

@@ -74,13 +74,16 @@ def test_bad_input_names_the_parameter(capsys):
     with pytest.raises(SystemExit):
         main(["--time", "1", "--window", "2"])
     assert "window" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["--width", "1.5"])
+    assert "'width'" in capsys.readouterr().err
 
 
 def test_a_random_base_is_a_disordered_monolayer_without_overlaps():
     """--base random: frozen grains that do not overlap (across the periodic
     sides too), centred at 0 to d/2, covering the base more than a jammed
     random disk packing's half; the lattice is one grain per d x d."""
-    from dem_rheology import Chute, base_grains
+    from dem_rheology import Chute, base_grains, base_top
 
     scene = load_scene("scaled_density_dem")
     d = max(p.diameter for p in scene.phases)
@@ -97,30 +100,41 @@ def test_a_random_base_is_a_disordered_monolayer_without_overlaps():
     assert len({round(y / d, 3) for y in base[:, 1]}) > len(base) // 2
     lattice = base_grains(Chute(scene, 12 * d, 6 * d, 12 * d))
     assert len(lattice) == 72 and np.all(lattice[:, 1] == 0)
+    # depths start at the base's mean top: half a diameter up for the lattice
+    assert base_top(chute, lattice) == pytest.approx(d / 2)
+    assert base_top(chute, base) == pytest.approx(np.mean(base[:, 1]) + d / 2)
+    assert d / 2 < base_top(chute, base) < d
+    with pytest.raises(ValueError, match="base"):
+        base_grains(Chute(scene, 12 * d, 6 * d, 12 * d, "rough"))
 
 
-def test_the_calibrated_drum_takes_the_written_fit():
-    """The scene scaled_size_calibrated (and segregation_study's "calibrated
-    drum", which runs it) has the mu(I) of docs/results/dem_rheology.json,
-    rounded, the one place it is written; all else but its smaller step is
-    scaled_size's."""
+@pytest.mark.parametrize("variant, scene_name, parent, fit_file, dem", [
+    ("calibrated drum, default closures", "scaled_size_calibrated", "scaled_size",
+     "dem_rheology.json", "scaled_size_dem"),
+    ("calibrated density, default closures", "scaled_density_calibrated", "scaled_density",
+     "dem_rheology_density.json", "scaled_density_dem"),
+])
+def test_the_calibrated_drum_takes_the_written_fit(variant, scene_name, parent, fit_file, dem):
+    """The scenes scaled_size_calibrated and scaled_density_calibrated (and
+    segregation_study's "calibrated" variants, which run them) have the
+    mu(I) of their grains' fit, rounded, the one place it is written; all
+    else but their smaller step is their parent scene's."""
     from pathlib import Path
 
     from segregation_study import variant_scene
 
     fit = json.loads((Path(__file__).resolve().parent.parent / "docs" / "results"
-                      / "dem_rheology.json").read_text())
-    scene = variant_scene("calibrated drum, default closures", 1400, 1.0)
-    assert fit["fitted"] and fit["scene"] == "scaled_size_dem"
-    assert scene.name == "scaled_size_calibrated"
+                      / fit_file).read_text())
+    scene = variant_scene(variant, 1400, 1.0)
+    assert fit["fitted"] and fit["scene"] == dem
+    assert scene.name == scene_name
     assert scene.friction_angle == pytest.approx(fit["friction_angle"], abs=0.01)
     assert scene.friction_angle_fast == pytest.approx(fit["friction_angle_fast"], abs=0.01)
     assert scene.friction_i0 == pytest.approx(fit["I0"], abs=0.001)
-    assert scene_differences(load_scene("scaled_size_calibrated"), load_scene("scaled_size"),
-                             ("name",)) == [
+    assert scene_differences(load_scene(scene_name), load_scene(parent), ("name",)) == [
         "friction_angle", "friction_angle_fast", "friction_i0", "grains_rheology", "max_co",
         "max_delta_t", "notes"]
-    assert grains_scenes()["scaled_size"] == "scaled_size_calibrated"
+    assert grains_scenes()[parent] == scene_name
 
 
 @requires_lammps

@@ -143,6 +143,7 @@ def test_a_kept_variant_case_is_resumed_not_regenerated(tmp_path):
     from cases.scene import load_scene
     from foamlib import FoamFile
 
+    from cases.scene import RESUMABLE
     from cases.variants import case_folder, prepare_case
 
     scene = load_scene("size", cells=1400, end_time=1.0)
@@ -154,9 +155,13 @@ def test_a_kept_variant_case_is_resumed_not_regenerated(tmp_path):
     # a longer run of the same scene: kept as it is
     assert prepare_case(load_scene("size", cells=1400, end_time=5.0), case) == case
     assert (case / "0" / "marker").read_text() == "kept"
-    # another bound on the solver's work (a solver control): kept, it runs with its own
-    assert prepare_case(load_scene("size", cells=1400, pressure_max_iterations=1000), case) == case
+    # another bound on the solver's work (a solver control): kept for a result
+    # (RESUMABLE), where it runs with its own; refused for a benchmark (the default)
+    other_cap = load_scene("size", cells=1400, end_time=5.0, pressure_max_iterations=1000)
+    assert prepare_case(other_cap, case, may_differ=RESUMABLE) == case
     assert FoamFile(case / "system" / "fvSolution")["solvers"]["p_rgh"]["maxIter"] == 200
+    with pytest.raises(SystemExit, match="another scene"):
+        prepare_case(other_cap, case)
     # another scene: refused, nothing overwritten
     with pytest.raises(SystemExit, match="another scene"):
         prepare_case(load_scene("size", cells=1400, end_time=1.0, max_co=2.0), case)

@@ -234,7 +234,9 @@ def test_pressure_solver_and_outer_loop_settings_reach_fvsolution(tmp_path):
                        / "system" / "fvSolution")
     p = default["solvers"]["p_rgh"]
     assert (p["smoother"], p["nCellsInCoarsestLevel"], p["relTol"]) == ("DIC", 10, 0.01)
-    assert p["maxIter"] == 200  # p_rghFinal takes $p_rgh
+    assert p["maxIter"] == 200
+    final = default["solvers"]["p_rghFinal"]
+    assert "$p_rgh" in final and "maxIter" not in final  # the final solve takes the cap too
     assert "residualControl" not in default["PIMPLE"]
     assert default["PIMPLE"]["finalPressureOnFinalIter"] is False
     tuned = FoamFile(generate(load_scene("size", cells=1400, pressure_smoother="GaussSeidel",
@@ -249,6 +251,7 @@ def test_pressure_solver_and_outer_loop_settings_reach_fvsolution(tmp_path):
     with pytest.raises(SceneError, match="relaxed_outer_pressure"):
         load_scene("monodisperse", solver="twoPhaseEulerFoam", relaxed_outer_pressure=True)
     for key, bad in (("pressure_smoother", "ILU"), ("pressure_rel_tol", 1.5),
-                     ("outer_residual_tolerance", -1.0), ("pressure_max_iterations", 0)):
+                     ("outer_residual_tolerance", -1.0), ("pressure_max_iterations", 0),
+                     ("pressure_max_iterations", 200.5)):
         with pytest.raises(SceneError, match=key):
             load_scene("size", **{key: bad})
