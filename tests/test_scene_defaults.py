@@ -52,3 +52,29 @@ def test_an_older_scene_record_keeps_the_defaults_it_ran_with(tmp_path):
                                                                             0.279)
     # GAMG's cap before it was a parameter: v1912's 1000
     assert old.pressure_max_iterations == 1000
+
+
+def test_an_archive_of_an_older_default_cap_resumes_only_where_solver_controls_may_differ(
+        tmp_path):
+    """An archive whose record predates pressure_max_iterations ran with 1000:
+    against today's scene it differs in that solver control alone, which a
+    study's resume ignores (RESUMABLE) and a benchmark's does not."""
+    import io
+    import json
+    import tarfile
+    from dataclasses import asdict
+
+    from cases.restart import scene_changes
+    from cases.scene import RESUMABLE, SOLVER_CONTROLS
+
+    scene = load_scene("size", cells=1400)
+    record = {k: v for k, v in asdict(scene).items() if k != "pressure_max_iterations"}
+    archive = tmp_path / "run.tar.xz"
+    data = json.dumps(record).encode()
+    with tarfile.open(archive, "w:xz") as tar:
+        info = tarfile.TarInfo("scene.json")
+        info.size = len(data)
+        tar.addfile(info, io.BytesIO(data))
+    assert scene_changes(archive, scene) == list(SOLVER_CONTROLS)
+    assert scene_changes(archive, scene, RESUMABLE) == []
+    assert scene_changes(archive, load_scene("size", cells=1400, pressure_max_iterations=1000)) == []
