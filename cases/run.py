@@ -34,6 +34,7 @@ from postprocess.logscan import out_of_bounds, parse_bounds
 
 _TIME = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 _DT = re.compile(r"^deltaT = ([0-9.eE+-]+)")
+_PRESSURE = re.compile(r"Solving for p_rgh, .* No Iterations (\d+)")
 _SOLVING = re.compile(r"Solving for ([A-Za-z0-9_.:()]+), Initial residual = ([^,]+), "
                       r"Final residual = ([^,]+)")
 # Markers of a dead or dying run in an OpenFOAM log (the banner's "trapFpe:
@@ -494,6 +495,17 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                              for sig in (signal.SIGTERM, signal.SIGHUP)}
         # a fixed-step run prints no "deltaT =" line: the scene's step then
         dt = math.nan if scene.adjust_time_step else scene.delta_t
+        # p_rgh solves since the last progress line, and those that ran to the cap
+        pressure = [0, 0]
+
+        def stalled() -> str:
+            solves, at_cap = pressure
+            pressure[:] = [0, 0]
+            if not solves or at_cap < 0.5 * solves:
+                return ""
+            return (f"  p_rgh: {at_cap} of {solves} solves at the {scene.pressure_max_iterations}"
+                    f"-iteration cap (a residual floor above pressure_tolerance"
+                    f" {scene.pressure_tolerance:g}: a looser tolerance is cheaper)")
         try:
             assert proc.stdout is not None
             for line in proc.stdout:
@@ -513,6 +525,11 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                 m = _DT.match(line)
                 if m:
                     dt = float(m.group(1))
+                if "Solving for p_rgh" in line:
+                    m = _PRESSURE.search(line)
+                    if m:
+                        pressure[0] += 1
+                        pressure[1] += int(m.group(1)) >= scene.pressure_max_iterations
                 problem = _diagnose(line, status.sim_time)
                 if problem:
                     if "sigFpe" in line or "sigSegv" in line:
@@ -531,7 +548,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                 now = time.monotonic()
                 if status.steps and now - last_print >= progress_every:
                     last_print = now
-                    _progress(status, now - t0, dt, out, note, eta_end)
+                    _progress(status, now - t0, dt, out, note, eta_end, stalled())
         except KeyboardInterrupt:
             # A second signal (a pool's parent forwarding the one its workers
             # got too) must not cut short the wait for the write below.
@@ -585,7 +602,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
 
 def _progress(status: RunStatus, wall: float, dt: float, out,
               note: Callable[[], str] | None = None,
-              eta_end: float | tuple[float, ...] | None = None) -> None:
+              eta_end: float | tuple[float, ...] | None = None, stall: str = "") -> None:
     done = status.sim_time - status.start_time
     rate = wall / done if done > 0 else math.nan   # wall s per simulated s
 
@@ -600,4 +617,4 @@ def _progress(status: RunStatus, wall: float, dt: float, out,
     print(f"  t = {status.sim_time:9.4f} s  rev {status.revolutions:6.3f}"
           f"  dt = {dt:.2e} s  steps {status.steps:7d}  wall {format_seconds(wall)}"
           f"  {rate * status.period:8.0f} s/rev  ETA {etas}"
-          + (f"  {note()}" if note else ""), file=out, flush=True)
+          + (f"  {note()}" if note else "") + stall, file=out, flush=True)

@@ -181,6 +181,26 @@ def test_relaxed_outer_pressure_leaves_the_final_solve_to_the_last_outer_correct
     assert mean_iterations[True] < 0.5 * mean_iterations[False]
 
 
+def test_progress_names_pressure_solves_stalled_at_the_iteration_cap(coarse_case, tmp_path):
+    """A run whose p_rgh solves run to pressure_max_iterations says so on its
+    progress lines, naming the cap and the tolerance; one that converges does not."""
+    import io
+
+    lines = {}
+    for cap in (1, 200):
+        scene = load_scene("size", cells=1400, end_time=0.02, write_interval=0.02,
+                           stop_when_steady=False, pressure_max_iterations=cap)
+        case = generate(scene, tmp_path / str(cap))
+        shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+        run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+        out = io.StringIO()
+        assert run_case(case, progress_every=0, out=out) == 0
+        lines[cap] = [line for line in out.getvalue().splitlines() if "s/rev" in line]
+    assert any("solves at the 1-iteration cap" in line and "pressure_tolerance 1e-07" in line
+               for line in lines[1])
+    assert not any("iteration cap" in line for line in lines[200])
+
+
 @pytest.fixture(scope="module")
 def short_run(coarse_case):
     """The coarse monodisperse case run for 0.3 s (written every 0.1 s)."""
