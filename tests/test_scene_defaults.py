@@ -50,15 +50,15 @@ def test_an_older_scene_record_keeps_the_defaults_it_ran_with(tmp_path):
     old = read_scene(case)
     assert (old.face_momentum, old.friction_pressure, old.friction_i0) == (False, "frictional",
                                                                             0.279)
-    # GAMG's cap before it was a parameter: v1912's 1000
+    # GAMG's cap before it was a parameter: v1912's 1000, the default
     assert old.pressure_max_iterations == 1000
 
 
 def test_an_archive_of_an_older_default_cap_resumes_only_where_solver_controls_may_differ(
         tmp_path):
     """An archive whose record predates pressure_max_iterations ran with 1000:
-    against today's scene it differs in that solver control alone, which a
-    study's resume ignores (RESUMABLE) and a benchmark's does not."""
+    against a scene capped at 200 it differs in that solver control alone,
+    which a study's resume ignores (RESUMABLE) and a benchmark's does not."""
     import io
     import json
     import tarfile
@@ -67,7 +67,7 @@ def test_an_archive_of_an_older_default_cap_resumes_only_where_solver_controls_m
     from cases.restart import scene_changes
     from cases.scene import RESUMABLE, SOLVER_CONTROLS
 
-    scene = load_scene("size", cells=1400)
+    scene = load_scene("size", cells=1400, pressure_max_iterations=200)
     record = {k: v for k, v in asdict(scene).items() if k != "pressure_max_iterations"}
     archive = tmp_path / "run.tar.xz"
     data = json.dumps(record).encode()
@@ -77,4 +77,4 @@ def test_an_archive_of_an_older_default_cap_resumes_only_where_solver_controls_m
         tar.addfile(info, io.BytesIO(data))
     assert scene_changes(archive, scene) == list(SOLVER_CONTROLS)
     assert scene_changes(archive, scene, RESUMABLE) == []
-    assert scene_changes(archive, load_scene("size", cells=1400, pressure_max_iterations=1000)) == []
+    assert scene_changes(archive, load_scene("size", cells=1400)) == []
