@@ -962,6 +962,11 @@ def grains_scenes(path: Path = SCENES_FILE) -> dict[str, str]:
     return _derived(path, lambda own, merged: bool(own.get("grains_rheology")))
 
 
+def judged_as(scene: str, path: Path = SCENES_FILE) -> str:
+    """The scene whose DEM judges ``scene``: a grains scene's parent, else itself."""
+    return {grains: parent for parent, grains in grains_scenes(path).items()}.get(scene, scene)
+
+
 def load_scene(name: str, path: Path = SCENES_FILE, **overrides: Any) -> Scene:
     """The validated scene ``name`` of a table, with optional overrides."""
     table = load_table(path)

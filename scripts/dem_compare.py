@@ -73,7 +73,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from cases.scene import dem_references, grains_scenes  # noqa: E402
+from cases.scene import dem_references, grains_scenes, judged_as  # noqa: E402
 from postprocess.bed import BedSampler  # noqa: E402
 from postprocess.compare import compare_fields, phase_fields  # noqa: E402
 from postprocess.core import bed_centroid, fines_and_large, radial_index  # noqa: E402
@@ -179,8 +179,7 @@ def parse_model(text: str) -> ModelCase:
     folder = folder if folder.is_absolute() else ROOT / folder
     if (folder / "scene.json").exists():
         scene = DrumCase(folder).scene["name"]
-        # a scene with its grains' mu(I) is judged by its parent's DEM
-        scene = {grains: parent for parent, grains in grains_scenes().items()}.get(scene, scene)
+        scene = judged_as(scene)
     else:
         scene = max((s for s in SCENES if folder.name.startswith(s)), key=len, default="")
     if scene not in SCENES:

@@ -56,7 +56,7 @@ import numpy as np
 
 from cases.restart import restore_or_start_over
 from cases.run import run_case, written_times
-from cases.scene import RESUMABLE, dem_references, grains_scenes, load_scene
+from cases.scene import RESUMABLE, dem_references, judged_as, load_scene
 from cases.study import Study, add_arguments
 from postprocess.io import CaseError, DrumCase, run_status, series_gaps
 from postprocess.tables import markdown_table, read_table
@@ -279,14 +279,6 @@ def variant_scene(name: str, cells: int, revolutions: float):
 #: the scenes with a DEM reference: their archives keep the last
 #: revolution's velocities too, for scripts/dem_compare.py's surface speed
 DEM_JUDGED = tuple(dem_references())
-#: a scene with its grains' mu(I) -> the scene whose DEM judges it
-_GRAINS_OF = {grains: scene for scene, grains in grains_scenes().items()}
-
-
-def judged_scene(name: str) -> str | None:
-    """The scene whose DEM judges variant ``name`` (a calibrated scene's parent)."""
-    scene = SCENE_OF.get(name)
-    return _GRAINS_OF.get(scene, scene)
 
 
 def archive_of(case: Path) -> Path:
@@ -311,7 +303,7 @@ def archive(name: str, case: Path) -> None:
         said = carry_over(case, archive_of(case),
                           thinned_from=max(0.0, times[-1] - DrumCase(case).period),
                           skip_unchanged=True,
-                          keep=("alpha.*", "U.*") if judged_scene(name) in DEM_JUDGED
+                          keep=("alpha.*", "U.*") if judged_as(SCENE_OF.get(name, SCENE)) in DEM_JUDGED
                           else ("alpha.*",))
     except RestartError as err:
         said = f"{name}: not packed: {err}"
