@@ -388,3 +388,33 @@ def test_two_rank_run_matches_the_serial_run(coarse_case, tmp_path):
     for name, tol in (("alpha.particles", 1e-5), ("U.particles", 1e-4), ("U.air", 1e-4)):
         a, b = (results[n].field(name, 0.05) for n in (1, 2))
         assert np.abs(a - b).max() < tol, name
+
+
+@pytest.mark.slow
+def test_two_rank_bidisperse_run_keeps_processor_fluxes_and_mass(coarse_case, tmp_path):
+    """The bidisperse default on two ranks split through the bed (x = 0): each
+    solid's face flux is the same, with the sign turned, on the two sides of
+    the processor patch, and each solid keeps its volume. A solid-solid drag
+    coefficient set cell by cell with stale processor-patch values broke both
+    (fluxes apart by 3e-4 of their size, 6e-7 of the fines lost a step)."""
+    scene = load_scene("size", cells=1400, end_time=0.06, write_interval=0.06,
+                       stop_when_steady=False, n_procs=2)
+    case = generate(scene, tmp_path / "np2")
+    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+    run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+    decompose = FoamFile(case / "system" / "decomposeParDict")
+    decompose["coeffs"]["n"] = [2, 1, 1]
+    assert run_case(case, progress_every=600) == 0
+    t = max(written_times(case))
+    last = next(d.name for d in (case / "processor0").iterdir()
+                if d.name[0].isdigit() and float(d.name) == t)
+    for name in ("phi.small", "phi.large"):
+        sides = [np.asarray(FoamFile(case / f"processor{i}" / last / name)
+                            ["boundaryField"][f"procBoundary{i}to{1 - i}"]["value"])
+                 for i in (0, 1)]
+        assert sides[0].size > 10
+        assert np.abs(sides[0] + sides[1]).max() <= 1e-10 * np.abs(sides[0]).max(), name
+    c = DrumCase(case)
+    for phase in ("small", "large"):
+        mass = [float(np.sum(c.field(f"alpha.{phase}", s) * c.mesh.volumes)) for s in (0, t)]
+        assert abs(mass[1] - mass[0]) / mass[0] < 1e-12, phase

@@ -51,7 +51,11 @@ namespace dragModels
 namespace
 {
 
-//- A field's boundary values set to the adjacent cells' (for interpolation)
+//- A field set cell by cell gets its boundary values: on a wall the adjacent
+//  cell's, on a coupled (processor) patch the neighbour's cells'. Without the
+//  coupled update the face interpolation of the drag coefficient differs on
+//  the two sides of a processor patch, the phases' face fluxes there do not
+//  match, and a two-rank run loses solids mass.
 void boundaryFromCells(Foam::volScalarField& f)
 {
     Foam::volScalarField::Boundary& bf = f.boundaryFieldRef();
@@ -62,6 +66,7 @@ void boundaryFromCells(Foam::volScalarField& f)
             bf[patchi] == f.boundaryField()[patchi].patchInternalField();
         }
     }
+    f.correctBoundaryConditions();
 }
 
 
