@@ -267,13 +267,13 @@ class Scene:
     #: floor that grows with the cell count (pressure_max_iterations a solve
     #: below it)
     pressure_tolerance: float = 1e-7
-    #: p_rgh's GAMG iterations at most (v1912's 1000). A solve that stalls at
-    #: the round-off floor above pressure_tolerance (1.3e-7 in a scaled
-    #: drum, 2.2e-7 on 21824 cells) gains little after it: with 200 the
-    #: solids fractions after 10-20 steps are those of 1000 to 1e-10, at a
-    #: quarter of the cost; whether a long run keeps its mass as well is
-    #: not yet shown (docs/benchmarks.md)
-    pressure_max_iterations: int = 1000
+    #: p_rgh's GAMG iterations at most (v1912's: 1000). A converging solve
+    #: takes 15-60; one that stalls at the round-off floor above
+    #: pressure_tolerance (1.3e-7 in a scaled drum, 2.2e-7 on 21824 cells)
+    #: gains nothing after it: with 200 the solids fractions after 10-20
+    #: steps are those of 1000 to 1e-10, at a quarter of the cost
+    #: (docs/benchmarks.md)
+    pressure_max_iterations: int = 200
     #: p_rgh's GAMG: the relative tolerance of the solves that are not a
     #: final one (with one pressure corrector v1912 makes every outer
     #: corrector's solve final, unless relaxed_outer_pressure), the smoother

@@ -157,9 +157,9 @@ def test_a_kept_variant_case_is_resumed_not_regenerated(tmp_path):
     assert (case / "0" / "marker").read_text() == "kept"
     # another bound on the solver's work (a solver control): kept for a result
     # (RESUMABLE), where it runs with its own; refused for a benchmark (the default)
-    other_cap = load_scene("size", cells=1400, end_time=5.0, pressure_max_iterations=200)
+    other_cap = load_scene("size", cells=1400, end_time=5.0, pressure_max_iterations=1000)
     assert prepare_case(other_cap, case, may_differ=RESUMABLE) == case
-    assert FoamFile(case / "system" / "fvSolution")["solvers"]["p_rgh"]["maxIter"] == 1000
+    assert FoamFile(case / "system" / "fvSolution")["solvers"]["p_rgh"]["maxIter"] == 200
     with pytest.raises(SystemExit, match="another scene"):
         prepare_case(other_cap, case)
     # another scene: refused, nothing overwritten

@@ -234,7 +234,7 @@ def test_pressure_solver_and_outer_loop_settings_reach_fvsolution(tmp_path):
                        / "system" / "fvSolution")
     p = default["solvers"]["p_rgh"]
     assert (p["smoother"], p["nCellsInCoarsestLevel"], p["relTol"]) == ("DIC", 10, 0.01)
-    assert p["maxIter"] == 1000
+    assert p["maxIter"] == 200
     final = default["solvers"]["p_rghFinal"]
     assert "$p_rgh" in final and "maxIter" not in final  # the final solve takes the cap too
     assert "residualControl" not in default["PIMPLE"]

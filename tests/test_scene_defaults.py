@@ -50,7 +50,7 @@ def test_an_older_scene_record_keeps_the_defaults_it_ran_with(tmp_path):
     old = read_scene(case)
     assert (old.face_momentum, old.friction_pressure, old.friction_i0) == (False, "frictional",
                                                                             0.279)
-    # GAMG's cap before it was a parameter: v1912's 1000, the default
+    # GAMG's cap before it was a parameter: v1912's 1000 (the default is 200)
     assert old.pressure_max_iterations == 1000
 
 
@@ -77,4 +77,5 @@ def test_an_archive_of_an_older_default_cap_resumes_only_where_solver_controls_m
         tar.addfile(info, io.BytesIO(data))
     assert scene_changes(archive, scene) == list(SOLVER_CONTROLS)
     assert scene_changes(archive, scene, RESUMABLE) == []
-    assert scene_changes(archive, load_scene("size", cells=1400)) == []
+    assert scene_changes(archive, load_scene("size", cells=1400, pressure_max_iterations=1000)) == []
+    assert scene_changes(archive, load_scene("size", cells=1400)) == list(SOLVER_CONTROLS)
