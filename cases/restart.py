@@ -261,15 +261,23 @@ def restore_or_start_over(archive: Path, case: Path, scene: Scene,
 
 
 def _same_run(archive: Path, case: Path) -> bool:
-    """Whether ``archive`` holds the run as ``case`` has it now: the same status and time."""
+    """Whether ``archive`` holds the run as ``case`` has it now: the same scene, status and time.
+
+    (A run started over under a changed scene can end at the same time as
+    the one archived.)
+    """
     with tarfile.open(archive, "r:xz") as tar:
         try:
-            member = tar.extractfile(RUN_STATUS.as_posix())
+            status = tar.extractfile(RUN_STATUS.as_posix())
+            scene = tar.extractfile("scene.json")
         except KeyError:
             return False
-        then = json.load(member) if member is not None else {}
+        then = json.load(status) if status is not None else {}
+        then_scene = json.load(scene) if scene is not None else None
     now = run_status(case)
-    return all(then.get(k) == now.get(k) for k in ("status", "sim_time"))
+    now_scene = json.loads((Path(case) / "scene.json").read_text())
+    return (then_scene == now_scene
+            and all(then.get(k) == now.get(k) for k in ("status", "sim_time")))
 
 
 def carry_over(case: Path, archive: Path, thinned_from: float | None = None,

@@ -168,3 +168,29 @@ def test_a_restored_copy_is_restored_again_when_its_archive_changes(tmp_path):
     again = restored_copy(archive, copy)
     assert (again / "1" / "alpha.small").read_text() == "four revolutions"
     assert not (again / "measured").exists()
+
+
+@requires_openfoam
+def test_an_archive_of_another_scene_is_packed_again_at_the_same_time(tmp_path):
+    """A run started over under a changed scene can stop at the time its
+    archive holds: the archive is then packed again, not kept as unchanged."""
+    from cases.generate import generate
+    from cases.restart import carry_over
+    from cases.scene import load_scene
+
+    case = tmp_path / "c"
+    generate(load_scene("size", cells=700, end_time=0.3), case)
+    subprocess.run(["./Allrun", "-mesh"], cwd=case, check=True, capture_output=True)
+    (case / "postProcessing").mkdir(exist_ok=True)
+    (case / "postProcessing" / "run_status.json").write_text(
+        json.dumps({"status": "interrupted", "sim_time": 0.0}))
+    archive = tmp_path / "run.tar.xz"
+    assert carry_over(case, archive, skip_unchanged=True) is not None
+    assert carry_over(case, archive, skip_unchanged=True) is None     # the same run: kept
+    record = json.loads((case / "scene.json").read_text())
+    record["friction_angle"] += 1.0
+    (case / "scene.json").write_text(json.dumps(record))
+    assert carry_over(case, archive, skip_unchanged=True) is not None
+    with tarfile.open(archive) as tar:
+        packed = json.load(tar.extractfile("scene.json"))
+    assert packed["friction_angle"] == record["friction_angle"]
