@@ -275,7 +275,8 @@ def _same_run(archive: Path, case: Path) -> bool:
         then = json.load(status) if status is not None else {}
         then_scene = json.load(scene) if scene is not None else None
     now = run_status(case)
-    now_scene = json.loads((Path(case) / "scene.json").read_text())
+    record = Path(case) / "scene.json"
+    now_scene = json.loads(record.read_text()) if record.is_file() else None
     return (then_scene == now_scene
             and all(then.get(k) == now.get(k) for k in ("status", "sim_time")))
 
@@ -287,7 +288,7 @@ def carry_over(case: Path, archive: Path, thinned_from: float | None = None,
     A stopped run's archive lets another checkout resume it; a finished
     one's lets it draw the figures and tables, or run the case further,
     without running it again. With ``skip_unchanged``, an archive that holds
-    the run's status and time as they are is kept (a restored case measured
+    the run's scene, status and time as they are is kept (a restored case measured
     again is not packed again). ``keep``: the fields of the thinned times,
     as :func:`pack`. Returns what was done, as a
     line to print, or None (a run that failed or diverged is not packed:

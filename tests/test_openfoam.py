@@ -396,7 +396,8 @@ def test_two_rank_bidisperse_run_keeps_processor_fluxes_and_mass(coarse_case, tm
     solid's face flux is the same, with the sign turned, on the two sides of
     the processor patch, and each solid keeps its volume. A solid-solid drag
     coefficient set cell by cell with stale processor-patch values broke both
-    (fluxes apart by 3e-4 of their size, 6e-7 of the fines lost a step)."""
+    (in a hand-made restart of the rolling 5456-cell bed: fluxes apart by 3e-4
+    of their size, 6e-7 of the fines lost a step)."""
     scene = load_scene("size", cells=1400, end_time=0.06, write_interval=0.06,
                        stop_when_steady=False, n_procs=2)
     case = generate(scene, tmp_path / "np2")
