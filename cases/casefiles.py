@@ -23,13 +23,11 @@ _PLACEHOLDER = re.compile(r"@([a-z_][a-z0-9_]*)@")
 
 #: what a field missing from an older scene.json meant, where it differs from
 #: today's default: Scene's defaults until 2026-12-17 (today's are the scene
-#: table's)
+#: table's), and the GAMG iteration cap until 2026-12-24 (v1912's own)
 _DEFAULTS_OF_OLDER_RECORDS = {
     "solver": "twoPhaseEulerFoam", "alpha_min_friction": 0.5, "friction_angle": 28.5,
     "face_momentum": False, "frictional_stress_model": "JohnsonJacksonSchaeffer",
-    "friction_i0": 0.279, "friction_pressure": "frictional",
-    # GAMG's cap before it was a parameter, and its default until 2026-12-24
-    "pressure_max_iterations": 1000}
+    "friction_i0": 0.279, "friction_pressure": "frictional", "pressure_max_iterations": 1000}
 
 
 def foam_text(value: Any) -> str:

@@ -23,7 +23,7 @@ import sys
 import time
 from dataclasses import asdict
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 from foamlib import FoamFile
 
@@ -31,6 +31,9 @@ from foamlib import FoamFile
 from cases.runstate import RunError, RunStatus, format_seconds
 from postprocess.io import live_driver_pid, run_status, time_folder, time_folders
 from postprocess.logscan import out_of_bounds, parse_bounds
+
+if TYPE_CHECKING:
+    from cases.scene import Scene
 
 _TIME = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 _DT = re.compile(r"^deltaT = ([0-9.eE+-]+)")
@@ -496,16 +499,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
         # a fixed-step run prints no "deltaT =" line: the scene's step then
         dt = math.nan if scene.adjust_time_step else scene.delta_t
         # p_rgh solves since the last progress line, and those that ran to the cap
-        pressure = [0, 0]
-
-        def stalled() -> str:
-            solves, at_cap = pressure
-            pressure[:] = [0, 0]
-            if not solves or at_cap < 0.5 * solves:
-                return ""
-            return (f"  p_rgh: {at_cap} of {solves} solves at the {scene.pressure_max_iterations}"
-                    f"-iteration cap (a residual floor above pressure_tolerance"
-                    f" {scene.pressure_tolerance:g}: a looser tolerance is cheaper)")
+        solves = at_cap = 0
         try:
             assert proc.stdout is not None
             for line in proc.stdout:
@@ -528,8 +522,8 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                 if "Solving for p_rgh" in line:
                     m = _PRESSURE.search(line)
                     if m:
-                        pressure[0] += 1
-                        pressure[1] += int(m.group(1)) >= scene.pressure_max_iterations
+                        solves += 1
+                        at_cap += int(m.group(1)) >= scene.pressure_max_iterations
                 problem = _diagnose(line, status.sim_time)
                 if problem:
                     if "sigFpe" in line or "sigSegv" in line:
@@ -548,7 +542,9 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                 now = time.monotonic()
                 if status.steps and now - last_print >= progress_every:
                     last_print = now
-                    _progress(status, now - t0, dt, out, note, eta_end, stalled())
+                    _progress(status, now - t0, dt, out, note, eta_end,
+                              _stalled(scene, solves, at_cap))
+                    solves = at_cap = 0
         except KeyboardInterrupt:
             # A second signal (a pool's parent forwarding the one its workers
             # got too) must not cut short the wait for the write below.
@@ -598,6 +594,15 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
               f" see {log_path}", file=sys.stderr)
         return 1
     return 0
+
+
+def _stalled(scene: Scene, solves: int, at_cap: int) -> str:
+    """A progress line's note when half or more of ``solves`` p_rgh solves ran to the cap."""
+    if not solves or at_cap < 0.5 * solves:
+        return ""
+    return (f"  p_rgh: {at_cap} of {solves} solves at the {scene.pressure_max_iterations}"
+            f"-iteration cap (a residual floor above pressure_tolerance"
+            f" {scene.pressure_tolerance:g}: a looser tolerance is cheaper)")
 
 
 def _progress(status: RunStatus, wall: float, dt: float, out,

@@ -21,6 +21,15 @@ from conftest import requires_openfoam, run
 pytestmark = [requires_openfoam, pytest.mark.openfoam]
 
 
+def _initialised(scene, case, coarse_case):
+    """``scene`` generated into ``case`` on the coarse case's mesh, its fields set (not run)."""
+    generate(scene, case)
+    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
+    run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+    return case
+
+
+
 @pytest.mark.parametrize("solver, libs", [
     ("twoPhaseEulerFoam", ("libphaseCompressibleTurbulenceModels", "libcompressibleTwoPhaseSystem")),
     ("reactingMultiphaseEulerFoam", ("libreactingPhaseSystem", "libreactingMultiphaseSystem",
@@ -117,9 +126,7 @@ def test_bed_at_rest_drives_no_air_current_with_air_referenced_p_rgh(
     """
     scene = load_scene(scene_name, cells=1400, rpm=0.001, end_time=0.1, write_interval=0.1,
                        buoyancy_reference=reference)
-    case = generate(scene, tmp_path / "rest")
-    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
-    run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+    case = _initialised(scene, tmp_path / "rest", coarse_case)
     assert run_case(case, progress_every=600) == 0
     assert f"buoyancyReference {reference}" in (case / f"log.{scene.solver}").read_text()
     c = DrumCase(case)
@@ -134,9 +141,7 @@ def test_virtual_mass_is_selected_for_each_solid_in_the_air(coarse_case, tmp_pat
     """virtual_mass_coefficient > 0: the solver reads a virtual-mass model per solid."""
     scene = load_scene("size", cells=1400, end_time=0.02, write_interval=0.02,
                        stop_when_steady=False, virtual_mass_coefficient=0.5)
-    case = generate(scene, tmp_path / "virtual_mass")
-    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
-    run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+    case = _initialised(scene, tmp_path / "virtual_mass", coarse_case)
     assert run_case(case, progress_every=600) == 0
     log = (case / f"log.{scene.solver}").read_text()
     for phase in scene.phases:
@@ -162,9 +167,7 @@ def test_relaxed_outer_pressure_leaves_the_final_solve_to_the_last_outer_correct
     for relaxed in (False, True):
         scene = load_scene("size", cells=1400, end_time=0.02, write_interval=0.02,
                            stop_when_steady=False, relaxed_outer_pressure=relaxed)
-        case = generate(scene, tmp_path / str(relaxed))
-        shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
-        run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+        case = _initialised(scene, tmp_path / str(relaxed), coarse_case)
         assert run_case(case, progress_every=600) == 0
         log = (case / f"log.{scene.solver}").read_text()
         assert ("the last outer corrector only" if relaxed else "every outer corrector") in log
@@ -190,9 +193,7 @@ def test_progress_names_pressure_solves_stalled_at_the_iteration_cap(coarse_case
     for cap in (1, 200):
         scene = load_scene("size", cells=1400, end_time=0.02, write_interval=0.02,
                            stop_when_steady=False, pressure_max_iterations=cap)
-        case = generate(scene, tmp_path / str(cap))
-        shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
-        run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+        case = _initialised(scene, tmp_path / str(cap), coarse_case)
         out = io.StringIO()
         assert run_case(case, progress_every=0, out=out) == 0
         lines[cap] = [line for line in out.getvalue().splitlines() if "s/rev" in line]
@@ -400,9 +401,7 @@ def test_two_rank_bidisperse_run_keeps_processor_fluxes_and_mass(coarse_case, tm
     of their size, 6e-7 of the fines lost a step)."""
     scene = load_scene("size", cells=1400, end_time=0.06, write_interval=0.06,
                        stop_when_steady=False, n_procs=2)
-    case = generate(scene, tmp_path / "np2")
-    shutil.copytree(coarse_case / "constant" / "polyMesh", case / "constant" / "polyMesh")
-    run(["./Allrun", "-mesh"], case, "Allrun.mesh")
+    case = _initialised(scene, tmp_path / "np2", coarse_case)
     decompose = FoamFile(case / "system" / "decomposeParDict")
     decompose["coeffs"]["n"] = [2, 1, 1]
     assert run_case(case, progress_every=600) == 0
