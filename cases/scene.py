@@ -22,8 +22,10 @@ from typing import Any, Callable
 SCENES_FILE = Path(__file__).with_name("scenes.toml")
 #: the root that paths in the scene table start from
 ROOT = Path(__file__).resolve().parent.parent
-#: parameters that bound a solver's work, not the model
-SOLVER_CONTROLS = ("pressure_max_iterations",)
+#: parameters that bound a solver's work, not the model: p_rgh's iteration
+#: cap, and whether the outer correctors before the last stop at p_rgh's
+#: relative tolerance (the step's final solve is the same)
+SOLVER_CONTROLS = ("pressure_max_iterations", "relaxed_outer_pressure")
 #: what a kept or restored case may differ in from its scene and still be
 #: resumed for a result (a study's, a sweep's): the end (it runs further)
 #: and the solver controls (it runs with its own, so a run resumes when

@@ -127,6 +127,86 @@ def step_bounds(lines: Iterable[str]) -> Iterator[StepBounds]:
     yield from flush()
 
 
+_OUTER = re.compile(r"^PIMPLE: iteration (\d+)")
+_SOLVE = re.compile(r"Solving for (\S+), Initial residual = ([^,]+), Final residual = [^,]+,"
+                    r" No Iterations (\d+)")
+
+
+@dataclass(frozen=True)
+class StepResiduals:
+    """One field's first solve in each outer corrector of one time step.
+
+    ``initial[k]`` is the initial residual of corrector ``k + 1``'s first
+    solve of the field (what v1912's ``pimpleControl`` compares with a
+    ``residualControl`` tolerance), ``iterations[k]`` that solve's
+    iterations.
+    """
+
+    time: float
+    initial: tuple[float, ...]
+    iterations: tuple[int, ...]
+
+
+def step_residuals(lines: Iterable[str], field: str = "p_rgh") -> Iterator[StepResiduals]:
+    """Per time step of a solver log, ``field``'s first solve in each outer corrector.
+
+    Examples
+    --------
+    >>> log = ["Time = 1", "PIMPLE: iteration 1",
+    ...        "GAMG:  Solving for p_rgh, Initial residual = 0.06, Final residual = 9e-08,"
+    ...        " No Iterations 29", "PIMPLE: iteration 2",
+    ...        "GAMG:  Solving for p_rgh, Initial residual = 0.1, Final residual = 9e-08,"
+    ...        " No Iterations 30", "Time = 1.01"]
+    >>> next(step_residuals(log))
+    StepResiduals(time=1.0, initial=(0.06, 0.1), iterations=(29, 30))
+    """
+    time = math.nan
+    outer = 0
+    initial: dict[int, float] = {}
+    iterations: dict[int, int] = {}
+
+    def flush() -> Iterator[StepResiduals]:
+        if initial:
+            keys = sorted(initial)
+            yield StepResiduals(time, tuple(initial[k] for k in keys),
+                                tuple(iterations[k] for k in keys))
+        initial.clear()
+        iterations.clear()
+
+    for line in lines:
+        m = _TIME.match(line)
+        if m:
+            yield from flush()
+            time, outer = float(m.group(1)), 0
+            continue
+        m = _OUTER.match(line)
+        if m:
+            outer = int(m.group(1))
+            continue
+        m = _SOLVE.search(line)
+        if m and m.group(1) == field and outer not in initial:
+            try:
+                initial[outer] = float(m.group(2))
+            except ValueError:
+                initial[outer] = math.nan
+            iterations[outer] = int(m.group(3))
+    yield from flush()
+
+
+def case_residuals(case: Path, field: str = "p_rgh") -> list[StepResiduals]:
+    """:func:`step_residuals` over all solver log pieces of a case.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the case has no solver log.
+    """
+    logs = solver_logs(case)
+    if not logs:
+        raise FileNotFoundError(f"{case}: no solver log (log.<solver>): has it run?")
+    return list(step_residuals(_lines(logs), field))
+
+
 def _widen(old: tuple[float, float] | None, new: tuple[float, float]) -> tuple[float, float]:
     """The range covering both; NaN once either had a NaN (it stays visible)."""
     values = new if old is None else (*old, *new)

@@ -161,6 +161,11 @@ VARIANTS: dict[str, dict] = {
                                                 "pressure_coarsest_cells": 100},
     "maxDeltaT 1e-2, relaxed outer pressure, 2 ranks": {
         "max_delta_t": 1e-2, "relaxed_outer_pressure": True, "n_procs": 2},
+    "maxDeltaT 1e-2, relaxed outer pressure, GAMG 100 coarsest cells": {
+        "max_delta_t": 1e-2, "relaxed_outer_pressure": True, "pressure_coarsest_cells": 100},
+    # the alpha equations (a fifth of a step): one MULES sub-cycle, not 2
+    "maxDeltaT 1e-2, relaxed outer pressure, 1 alpha sub-cycle": {
+        "max_delta_t": 1e-2, "relaxed_outer_pressure": True, "n_alpha_subcycles": 1},
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: the finest step on the scenes' mesh, while the reference is on a finer
@@ -177,11 +182,11 @@ DEFAULTS: dict[str, dict] = {
     # study's own evidence, and the variants measured before stay comparable
     "current": {"max_delta_t": 5e-3},
     "cell-centred-schaeffer": {**CELL_CENTRED_SCHAEFFER_DEFAULTS, "delta_t": 1e-3},
-    # the scene table's size scene as it is (the segregation closures, the
-    # 1e-2 s cap), for issue 25's levers on the bidisperse default; its core
-    # builds over a revolution, so give it a horizon of one (--horizon 30
-    # --window-start 20)
-    "segregation": {},
+    # the scene table's size scene (the segregation closures, the 1e-2 s
+    # cap) with every outer corrector's p_rgh solved to the end, as when
+    # issue 25's levers were measured on it; its core builds over a
+    # revolution, so give it a horizon of one (--horizon 30 --window-start 20)
+    "segregation": {"relaxed_outer_pressure": False},
 }
 #: where each defaults' cases and table go unless told
 OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),

@@ -18,6 +18,40 @@ from speed_measures import (ERROR_KEYS, LACEY_TOL, MAP_TOL, MEASURE_VERSION, SAM
                             SAME_MESH_KEYS, ComparedRun, errors, measure, within_tolerance)
 
 
+def _this_boot() -> tuple[str, float]:
+    """This machine's boot: its id and its start (seconds since the epoch); ("", inf) unknown."""
+    try:
+        boot_id = Path("/proc/sys/kernel/random/boot_id").read_text().strip()
+        btime = next(float(line.split()[1]) for line in Path("/proc/stat").read_text().splitlines()
+                     if line.startswith("btime "))
+    except (OSError, StopIteration, ValueError):
+        return "", math.inf
+    return boot_id, btime
+
+
+def boot_of(mtime: float) -> str:
+    """The boot a run whose status was last written at ``mtime`` ran in: this one's id, or "".
+
+    A machine here is rebooted between working days and its speed differs
+    between boots by up to a factor of 2, so that two runs of one calendar
+    date are compared only where they ran in one boot.
+    """
+    boot_id, btime = _this_boot()
+    return boot_id if mtime >= btime else ""
+
+
+def same_machine_state(a: dict, b: dict) -> bool:
+    """Whether two measures' wall times compare: one date and, where either knows it, one boot.
+
+    Measures from before boots were recorded (neither has one) compare by
+    their date alone; one with a boot and one without do not.
+    """
+    if a.get("measured_on") != b.get("measured_on"):
+        return False
+    boots = (a.get("boot_id", ""), b.get("boot_id", ""))
+    return boots[0] == boots[1]
+
+
 def pareto(rows: list[dict], x: str = "wall_s_per_rev", y: str = "map_l1_rel") -> set[str]:
     """Healthy variants no other healthy variant beats in both cost and error."""
     ok = [r for r in rows if math.isfinite(r.get(y, math.nan)) and math.isfinite(r[x])
@@ -83,7 +117,8 @@ def table(names: list[str], cases: dict[str, Path], window_start: float, *,
           same_mesh_reference: str | None = None) -> list[dict]:
     """One row per variant, in ``variants``' order (measures cached in each case).
 
-    The speed-ups are over ``study_setting``'s run of the same day.
+    The speed-ups are over ``study_setting``'s run of the same day, in the
+    same boot of the machine (:func:`same_machine_state`).
 
     A variant measured in ``cases`` gets a fresh row and, once finished, is
     archived in ``archive`` (:class:`ComparedRun`). One that is not (not
@@ -104,8 +139,8 @@ def table(names: list[str], cases: dict[str, Path], window_start: float, *,
                               same_mesh_reference, archive)
     earlier = {r["variant"]: typed_row(r) for r in read_table(previous)} \
         if previous and previous.exists() else {}
-    # the speed-up is over the study's setting run the same day: this
-    # machine's wall times differ between days by up to a factor of 2
+    # the speed-up is over the study's setting run the same day, in the same
+    # boot: this machine's wall times differ between days by up to a factor of 2
     study = (compared[study_setting].measured if study_setting in compared
              else measured.get(study_setting, earlier.get(study_setting)))
     rows = []
@@ -166,6 +201,7 @@ def _measure_cases(names: list[str], cases: dict[str, Path], window_start: float
         # other days (other loads of the machine) are not comparable
         measured[name]["measured_on"] = datetime.fromtimestamp(
             status.stat().st_mtime).date().isoformat()
+        measured[name]["boot_id"] = boot_of(status.stat().st_mtime)
     finished = {n for n, m in measured.items() if m["status"] == "finished" and "error" not in m}
     # only a finished run is compared: the others' solids fractions go now
     return measured, {n: c for n, c in opened.items() if n in finished}
@@ -232,9 +268,8 @@ def _row(name: str, m: dict, overrides: dict, reference: str, run: ComparedRun |
         row.update({k + SAME_MESH: same[k] for k in SAME_MESH_KEYS})
         row["within_tolerance" + SAME_MESH] = within_tolerance(row, SAME_MESH)
     if study is not None and "error" not in m:
-        same_day = study.get("measured_on") == m["measured_on"]
         row["speed_up_vs_study"] = (study["wall_s_per_rev"] / m["wall_s_per_rev"]
-                                    if same_day else math.nan)
+                                    if same_machine_state(study, m) else math.nan)
     return row
 
 

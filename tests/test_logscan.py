@@ -122,3 +122,41 @@ def test_a_line_cut_by_a_killed_solver_is_skipped(tmp_path):
     path = tmp_path / "postProcessing" / "solidsVolume" / "0" / "volFieldValue.dat"
     path.write_text(path.read_text() + "0.3\t")  # the solver died writing this row
     assert np.array_equal(read_monitor(tmp_path, "solidsVolume").time, [0.1, 0.2])
+
+
+def _pimple_step(time: float, residuals: list[float], iterations: list[int]) -> str:
+    """A step of reactingMultiphaseEulerFoam's log: a p_rgh and a Theta solve per outer corrector."""
+    lines = [f"Time = {time:g}", ""]
+    for k, (r, n) in enumerate(zip(residuals, iterations), start=1):
+        lines += [f"PIMPLE: iteration {k}",
+                  f"GAMG:  Solving for p_rgh, Initial residual = {r}, Final residual = 9e-08,"
+                  f" No Iterations {n}",
+                  # a second pressure corrector's solve: not the one pimpleControl checks
+                  f"GAMG:  Solving for p_rgh, Initial residual = {r / 10}, Final residual = 9e-08,"
+                  " No Iterations 3",
+                  "DILUPBiCGStab:  Solving for Theta.small, Initial residual = 0.5,"
+                  " Final residual = 5e-08, No Iterations 5"]
+    return "\n".join(lines) + "\nExecutionTime = 1 s\n"
+
+
+def test_outer_residuals_by_corrector_from_a_rotated_log(tmp_path, capsys):
+    """scripts/outer_residuals.py: each corrector's first p_rgh solve, from every log piece."""
+    import outer_residuals
+
+    with gzip.open(tmp_path / "log.reactingMultiphaseEulerFoam.1.gz", "wt") as fh:
+        fh.write(_pimple_step(1.0, [0.2, 0.4, 0.1], [30, 20, 10]))
+        fh.write(_pimple_step(1.01, [0.04, 0.08, 0.02], [32, 22, 12]))
+    (tmp_path / "log.reactingMultiphaseEulerFoam").write_text(
+        _pimple_step(1.02, [0.06, 0.12, 0.03], [34, 24, 14])
+        + _pimple_step(1.03, [0.5, 1.0], [36, 26]))   # ran 2: left out of the spread
+    rows = outer_residuals.corrector_rows(tmp_path, start=1.025)
+    assert [r["corrector"] for r in rows] == [1, 2] and rows[0]["steps"] == 1
+    rows = outer_residuals.corrector_rows(tmp_path)
+    assert [r["corrector"] for r in rows] == [1, 2, 3] and rows[0]["steps"] == 3
+    assert rows[0]["initial_median"] == pytest.approx(0.06)
+    assert rows[1]["median_ratio_to_first"] == pytest.approx(2.0)
+    assert rows[2]["median_iterations"] == 12
+    assert outer_residuals.shorter_share(tmp_path, 0.1) == pytest.approx(0.5)
+    assert outer_residuals.shorter_share(tmp_path, 0.1, start=1.005) == pytest.approx(2 / 3)
+    with pytest.raises(SystemExit, match="no step from time 5"):
+        outer_residuals.main([str(tmp_path), "--from", "5"])

@@ -400,16 +400,20 @@ def test_outer_residual_control_ends_the_outer_loop_once_p_rgh_has_converged(tmp
     """outer_residual_tolerance: a step whose p_rgh starts converged runs 2 outer correctors, not 3."""
     import re
 
+    from postprocess.logscan import case_residuals
+
     counts = {}
+    cases = {}
     # v1912's pimpleControl checks before each outer corrector but the last:
     # the previous corrector's p_rgh initial residual below the tolerance makes
-    # this one the last. 10: every residual is below it (the first corrector's
-    # reaches 1 in this box, so at 1 every other step ran 3)
-    for tol in (0.0, 10.0):
+    # this one the last. 10: every residual is below it; 1: the first
+    # corrector's reaches 1 in this box on some steps
+    for tol in (0.0, 1.0, 10.0):
         case = box_case(tmp_path, f"tol{tol:g}", nx=4, ny=8, length=0.02, height=0.04,
                         end_time=2e-3, delta_t=1e-4, adjust_time_step=False,
                         write_interval=2e-3, outer_residual_tolerance=tol)
         run(["reactingMultiphaseEulerFoam"], case, "reactingMultiphaseEulerFoam")
+        cases[tol] = case
         log = (case / "log.reactingMultiphaseEulerFoam").read_text()
         steps = len(re.findall(r"^Time = ", log, re.M))
         counts[tol] = (steps, len(re.findall(r"^PIMPLE: iteration \d+", log, re.M)),
@@ -417,6 +421,12 @@ def test_outer_residual_control_ends_the_outer_loop_once_p_rgh_has_converged(tmp
     assert counts[0.0][0] == counts[10.0][0] == 20
     assert counts[0.0][1:] == (60, 0)          # 3 outer correctors every step
     assert counts[10.0][1:] == (40, 20)        # 2, and the loop says why
+    # the rule scripts/outer_residuals.py counts by: a step runs 2 correctors
+    # exactly when its first corrector's p_rgh solve started below the tolerance
+    steps = case_residuals(cases[1.0])
+    assert len(steps) == 20
+    assert all(len(s.initial) == (2 if s.initial[0] < 1.0 else 3) for s in steps)
+    assert 0 < counts[1.0][2] < 20
 
 
 def _coarse_drum(tmp: Path, name: str, coarse_case: Path, scene_name: str, **overrides) -> Path:

@@ -238,16 +238,17 @@ def test_pressure_solver_and_outer_loop_settings_reach_fvsolution(tmp_path):
     final = default["solvers"]["p_rghFinal"]
     assert "$p_rgh" in final and "maxIter" not in final  # the final solve takes the cap too
     assert "residualControl" not in default["PIMPLE"]
-    assert default["PIMPLE"]["finalPressureOnFinalIter"] is False
+    # the bidisperse scenes' default: the final solve on the last outer corrector only
+    assert default["PIMPLE"]["finalPressureOnFinalIter"] is True
     tuned = FoamFile(generate(load_scene("size", cells=1400, pressure_smoother="GaussSeidel",
                                          pressure_coarsest_cells=50, pressure_rel_tol=0.05,
                                          outer_residual_tolerance=1e-3,
-                                         relaxed_outer_pressure=True), tmp_path / "b")
+                                         relaxed_outer_pressure=False), tmp_path / "b")
                      / "system" / "fvSolution")
     p = tuned["solvers"]["p_rgh"]
     assert (p["smoother"], p["nCellsInCoarsestLevel"], p["relTol"]) == ("GaussSeidel", 50, 0.05)
     assert tuned["PIMPLE"]["residualControl"]["p_rgh"]["tolerance"] == pytest.approx(1e-3)
-    assert tuned["PIMPLE"]["finalPressureOnFinalIter"] is True
+    assert tuned["PIMPLE"]["finalPressureOnFinalIter"] is False
     with pytest.raises(SceneError, match="relaxed_outer_pressure"):
         load_scene("monodisperse", solver="twoPhaseEulerFoam", relaxed_outer_pressure=True)
     for key, bad in (("pressure_smoother", "ILU"), ("pressure_rel_tol", 1.5),

@@ -75,7 +75,14 @@ def test_an_archive_of_an_older_default_cap_resumes_only_where_solver_controls_m
         info = tarfile.TarInfo("scene.json")
         info.size = len(data)
         tar.addfile(info, io.BytesIO(data))
-    assert scene_changes(archive, scene) == list(SOLVER_CONTROLS)
+    assert "pressure_max_iterations" in SOLVER_CONTROLS
+    assert scene_changes(archive, scene) == ["pressure_max_iterations"]
     assert scene_changes(archive, scene, RESUMABLE) == []
     assert scene_changes(archive, load_scene("size", cells=1400, pressure_max_iterations=1000)) == []
-    assert scene_changes(archive, load_scene("size", cells=1400)) == list(SOLVER_CONTROLS)
+    assert scene_changes(archive, load_scene("size", cells=1400)) == ["pressure_max_iterations"]
+    # the outer correctors' pressure tolerance is a solver control too
+    other = load_scene("size", cells=1400, pressure_max_iterations=200,
+                       relaxed_outer_pressure=not scene.relaxed_outer_pressure)
+    assert sorted(scene_changes(archive, other)) == ["pressure_max_iterations",
+                                                      "relaxed_outer_pressure"]
+    assert scene_changes(archive, other, RESUMABLE) == []

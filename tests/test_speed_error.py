@@ -88,14 +88,26 @@ def test_the_speed_up_is_over_the_study_s_setting_run_the_same_day(tmp_path):
     previous = tmp_path / "table.csv"
     today = datetime.date.today().isoformat()
 
-    def speed_up(study_day: str) -> float:
-        write_table(previous, [{"variant": speed_error.STUDY, "status": "finished",
-                                "wall_s_per_rev": 4000.0, "measured_on": study_day}])
+    import time
+
+    from speed_table import boot_of
+
+    this_boot = boot_of(time.time())
+
+    def speed_up(study_day: str, boot: str | None = this_boot) -> float:
+        study = {"variant": speed_error.STUDY, "status": "finished",
+                 "wall_s_per_rev": 4000.0, "measured_on": study_day}
+        write_table(previous, [study if boot is None else {**study, "boot_id": boot}])
         rows = speed_error.table([name], {name: case}, 4.0, previous=previous)
         return next(r for r in rows if r["variant"] == name)["speed_up_vs_study"]
 
+    assert this_boot            # the variant just ran: in this boot
     assert speed_up(today) == 4.0
     assert math.isnan(speed_up("2026-01-01"))     # another day's wall time: not compared
+    # the same date in another boot of the machine (another working day's
+    # machine), or a study measured before boots were recorded: not compared
+    assert math.isnan(speed_up(today, "another-boot"))
+    assert math.isnan(speed_up(today, None))
 
 
 def test_the_default_is_the_cheapest_finished_variant_within_the_tolerance():
