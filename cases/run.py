@@ -30,16 +30,12 @@ from foamlib import FoamFile
 # the run record, shared with cases.dem; re-exported (callers import RunError from here)
 from cases.runstate import RunError, RunStatus, format_seconds
 from postprocess.io import live_driver_pid, run_status, time_folder, time_folders
-from postprocess.logscan import out_of_bounds, parse_bounds
+from postprocess.logscan import SOLVING, TIME, out_of_bounds, parse_bounds
 
 if TYPE_CHECKING:
     from cases.scene import Scene
 
-_TIME = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 _DT = re.compile(r"^deltaT = ([0-9.eE+-]+)")
-_PRESSURE = re.compile(r"Solving for p_rgh, .* No Iterations (\d+)")
-_SOLVING = re.compile(r"Solving for ([A-Za-z0-9_.:()]+), Initial residual = ([^,]+), "
-                      r"Final residual = ([^,]+)")
 # Markers of a dead or dying run in an OpenFOAM log (the banner's "trapFpe:
 # Floating point exception trapping enabled" is not one of them).
 _FATAL = ("FOAM FATAL", "Negative initial temperature", "Foam::sigFpe::sigHandler",
@@ -64,7 +60,7 @@ class RotatingLog:
         self._fh = open(path, mode)
 
     def write(self, line: str) -> None:
-        if self._fh.tell() > self.limit and _TIME.match(line):
+        if self._fh.tell() > self.limit and TIME.match(line):
             self._rotate()
         self._fh.write(line)
 
@@ -109,7 +105,7 @@ def written_times(case: Path) -> list[float]:
 
 def _diagnose(line: str, last_time: float) -> str | None:
     """A divergence message for a log line, or None."""
-    m = _SOLVING.search(line)
+    m = SOLVING.search(line)
     if m:
         for value in (m.group(2), m.group(3)):
             if value.strip().lower() in ("nan", "-nan", "inf", "-inf"):
@@ -136,7 +132,7 @@ def _crash_context(tail: list[str]) -> str:
         parsed = parse_bounds(line)
         if parsed:
             bounds[parsed[0]] = parsed[1:]
-        m = _SOLVING.search(line)
+        m = SOLVING.search(line)
         if m:
             solved = m.group(1)
     parts = [f"{n} left [0, 1] (min {lo:.3g}, max {hi:.3g})" for n, (lo, hi) in bounds.items()
@@ -506,7 +502,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                 log.write(line)
                 tail.append(line.rstrip())
                 del tail[:-40]
-                m = _TIME.match(line)
+                m = TIME.match(line)
                 if m:
                     status.sim_time = float(m.group(1))
                     status.steps += 1
@@ -520,10 +516,10 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                 if m:
                     dt = float(m.group(1))
                 if "Solving for p_rgh" in line:
-                    m = _PRESSURE.search(line)
-                    if m:
+                    m = SOLVING.search(line)
+                    if m and m.group(1) == "p_rgh" and m.group(4):
                         solves += 1
-                        at_cap += int(m.group(1)) >= scene.pressure_max_iterations
+                        at_cap += int(m.group(4)) >= scene.pressure_max_iterations
                 problem = _diagnose(line, status.sim_time)
                 if problem:
                     if "sigFpe" in line or "sigSegv" in line:
@@ -557,7 +553,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                     log.write(line)
                     # the solver writes at the end of the step it is in:
                     # that step's time is the one written
-                    m = _TIME.match(line)
+                    m = TIME.match(line)
                     if m:
                         status.sim_time = float(m.group(1))
                         status.steps += 1

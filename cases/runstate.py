@@ -9,6 +9,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
+
+
+def machine_boot() -> tuple[str, float]:
+    """This machine's boot: its id and its start (seconds since the epoch); ("", inf) unknown.
+
+    A machine here is rebooted between working days and its speed differs
+    between boots by up to a factor of 2: wall times compare within a boot.
+    """
+    try:
+        boot_id = Path("/proc/sys/kernel/random/boot_id").read_text().strip()
+        btime = next(float(line.split()[1]) for line in Path("/proc/stat").read_text().splitlines()
+                     if line.startswith("btime "))
+    except (OSError, StopIteration, ValueError, IndexError):
+        return "", math.inf
+    return boot_id, btime
 
 
 class RunError(RuntimeError):
@@ -37,6 +53,8 @@ class RunStatus:
     #: in parallel the sum of the ranks' peaks (mpirun's children)
     peak_memory_mb: float = math.nan
     log_tail: list[str] = field(default_factory=list)
+    #: the machine's boot this invocation ran in (:func:`machine_boot`)
+    boot_id: str = field(default_factory=lambda: machine_boot()[0])
 
     @property
     def revolutions(self) -> float:

@@ -24,7 +24,9 @@ SCENES_FILE = Path(__file__).with_name("scenes.toml")
 ROOT = Path(__file__).resolve().parent.parent
 #: parameters that bound a solver's work, not the model: p_rgh's iteration
 #: cap, and whether the outer correctors before the last stop at p_rgh's
-#: relative tolerance (the step's final solve is the same)
+#: relative tolerance (the fields change, within the speed study's
+#: tolerances: a kept run resumes with its own, so a study's table may hold
+#: runs of both; docs/speed_error.md)
 SOLVER_CONTROLS = ("pressure_max_iterations", "relaxed_outer_pressure")
 #: what a kept or restored case may differ in from its scene and still be
 #: resumed for a result (a study's, a sweep's): the end (it runs further)

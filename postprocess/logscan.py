@@ -1,4 +1,4 @@
-"""Phase-fraction bounds read from a solver log, time step by time step.
+"""Phase-fraction bounds and linear solves read from a solver log, time step by time step.
 
 A written time shows the fields after the solver has bounded them; the log
 shows what happened inside a step. Both multiphase solvers print each
@@ -30,7 +30,8 @@ from pathlib import Path
 
 FRACTION_N = re.compile(r"^(\w+) fraction, min, max = \S+ (\S+) (\S+)")
 FRACTION_2 = re.compile(r"Min\((alpha\.\w+)\) = (\S+)\s+Max\(alpha\.\w+\) = (\S+)")
-_TIME = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
+#: the line that opens a time step
+TIME = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 _COURANT = re.compile(r"^Courant Number mean: \S+ max: (\S+)")
 
 
@@ -107,7 +108,7 @@ def step_bounds(lines: Iterable[str]) -> Iterator[StepBounds]:
         current.clear()
 
     for line in lines:
-        m = _TIME.match(line)
+        m = TIME.match(line)
         if m:
             yield from flush()
             time, courant = float(m.group(1)), math.nan
@@ -128,18 +129,20 @@ def step_bounds(lines: Iterable[str]) -> Iterator[StepBounds]:
 
 
 _OUTER = re.compile(r"^PIMPLE: iteration (\d+)")
-_SOLVE = re.compile(r"Solving for (\S+), Initial residual = ([^,]+), Final residual = [^,]+,"
-                    r" No Iterations (\d+)")
+#: a linear solve's report line: field, initial and final residual, iterations
+SOLVING = re.compile(r"Solving for (\S+), Initial residual = ([^,]+), Final residual = ([^,]+)"
+                     r"(?:, No Iterations (\d+))?")
 
 
 @dataclass(frozen=True)
 class StepResiduals:
-    """One field's first solve in each outer corrector of one time step.
+    """One field's solves in each outer corrector of one time step.
 
-    ``initial[k]`` is the initial residual of corrector ``k + 1``'s first
-    solve of the field (what v1912's ``pimpleControl`` compares with a
-    ``residualControl`` tolerance), ``iterations[k]`` that solve's
-    iterations.
+    ``initial[k]`` is the initial residual of corrector ``k + 1``'s last
+    solve of the field: what v1912's ``pimpleControl`` compares with a
+    ``residualControl`` tolerance before the next corrector (the latest
+    solve's, ``residuals.last()``); ``iterations[k]`` the iterations of
+    all that corrector's solves of it (its pressure correctors').
     """
 
     time: float
@@ -148,7 +151,7 @@ class StepResiduals:
 
 
 def step_residuals(lines: Iterable[str], field: str = "p_rgh") -> Iterator[StepResiduals]:
-    """Per time step of a solver log, ``field``'s first solve in each outer corrector.
+    """Per time step of a solver log, ``field``'s solves in each outer corrector.
 
     Examples
     --------
@@ -174,7 +177,7 @@ def step_residuals(lines: Iterable[str], field: str = "p_rgh") -> Iterator[StepR
         iterations.clear()
 
     for line in lines:
-        m = _TIME.match(line)
+        m = TIME.match(line)
         if m:
             yield from flush()
             time, outer = float(m.group(1)), 0
@@ -183,13 +186,13 @@ def step_residuals(lines: Iterable[str], field: str = "p_rgh") -> Iterator[StepR
         if m:
             outer = int(m.group(1))
             continue
-        m = _SOLVE.search(line)
-        if m and m.group(1) == field and outer not in initial:
+        m = SOLVING.search(line)
+        if m and m.group(1) == field:
             try:
                 initial[outer] = float(m.group(2))
             except ValueError:
                 initial[outer] = math.nan
-            iterations[outer] = int(m.group(3))
+            iterations[outer] = iterations.get(outer, 0) + int(m.group(4) or 0)
     yield from flush()
 
 

@@ -3,14 +3,14 @@
 
 ``outer_residual_tolerance`` (a scene parameter) writes a PIMPLE
 ``residualControl`` on p_rgh: v1912's ``pimpleControl`` makes an outer
-corrector the step's last when the previous corrector's first p_rgh solve
+corrector the step's last when the previous corrector's last p_rgh solve
 started below the tolerance, so with 3 correctors a step whose first
 corrector starts below it runs 2. That saves work only where the residual
 tells a converged step from one that is not. This script reads the solver
 logs of run cases (``postprocess.logscan.case_residuals``) and prints, per
 case and outer corrector, the median and the 10th and 90th percentiles of
-p_rgh's initial residual, its median ratio to the first corrector's and
-the median GAMG iterations; then, for each tolerance of ``--tolerances``,
+the initial residual of its last p_rgh solve (the one v1912 checks),
+its median ratio to the first corrector's and the median GAMG iterations; then, for each tolerance of ``--tolerances``,
 the share of steps that would run one corrector fewer. Writes the table to
 ``-o`` (CSV).
 
@@ -28,32 +28,34 @@ from pathlib import Path
 
 import numpy as np
 
-from postprocess.logscan import case_residuals
+from postprocess.logscan import StepResiduals, case_residuals
 from postprocess.tables import markdown_table, write_table
 
 
-def corrector_rows(case: Path, start: float = 0.0, field: str = "p_rgh") -> list[dict]:
-    """One row per outer corrector of ``case``'s steps from time ``start``: the residual's spread.
+def corrector_rows(steps: list[StepResiduals], case: str = "", field: str = "p_rgh"
+                   ) -> list[dict]:
+    """One row per outer corrector of ``steps`` (:func:`~postprocess.logscan.case_residuals`).
 
-    Steps that ran fewer correctors than the most (a residualControl at
-    work) are left out, so that every corrector has the same steps.
+    The spread of the initial residual each corrector's last solve starts
+    from, its ratio to the first corrector's, the median iterations. Steps
+    that ran fewer correctors than the most (a residualControl at work)
+    are left out, so that every corrector has the same steps.
 
     Raises
     ------
     ValueError
-        If no step from ``start`` solved ``field``.
+        If no step solved the field.
     """
-    steps = [s for s in case_residuals(case, field) if s.time >= start]
     n = max((len(s.initial) for s in steps), default=0)
     steps = [s for s in steps if len(s.initial) == n]
     if not steps:
-        raise ValueError(f"{case}: no step from time {start} solves {field}")
+        raise ValueError(f"{case}: no step solves {field}")
     initial = np.array([s.initial for s in steps])
     iterations = np.array([s.iterations for s in steps])
     rows = []
     for k in range(n):
         p10, p50, p90 = np.percentile(initial[:, k], [10, 50, 90])
-        rows.append({"case": case.name, "field": field, "corrector": k + 1,
+        rows.append({"case": case, "field": field, "corrector": k + 1,
                      "steps": len(steps), "initial_p10": p10, "initial_median": p50,
                      "initial_p90": p90,
                      "median_ratio_to_first": float(np.median(initial[:, k] / initial[:, 0])),
@@ -61,15 +63,14 @@ def corrector_rows(case: Path, start: float = 0.0, field: str = "p_rgh") -> list
     return rows
 
 
-def shorter_share(case: Path, tolerance: float, start: float = 0.0,
-                  field: str = "p_rgh") -> float:
-    """The share of ``case``'s steps from ``start`` whose first corrector starts below ``tolerance``.
+def shorter_share(steps: list[StepResiduals], tolerance: float) -> float:
+    """The share of ``steps`` whose first corrector ends below ``tolerance``.
 
     Under ``outer_residual_tolerance = tolerance`` those steps would run one
-    outer corrector fewer (v1912 checks before every corrector but the
-    first; the last runs anyway).
+    outer corrector fewer (v1912 checks the previous corrector's last solve
+    before every corrector but the first; the last runs anyway).
     """
-    firsts = [s.initial[0] for s in case_residuals(case, field) if s.time >= start and s.initial]
+    firsts = [s.initial[0] for s in steps if s.initial]
     return float(np.mean(np.array(firsts) < tolerance)) if firsts else float("nan")
 
 
@@ -85,11 +86,11 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for case in args.cases:
         try:
-            found = corrector_rows(case, args.start, args.field)
+            steps = [s for s in case_residuals(case, args.field) if s.time >= args.start]
+            found = corrector_rows(steps, case.name, args.field)
         except (ValueError, FileNotFoundError) as err:
-            sys.exit(f"outer_residuals: {err}")
-        shares = {f"shorter_below_{t:g}": shorter_share(case, t, args.start, args.field)
-                  for t in args.tolerances}
+            sys.exit(f"outer_residuals: {err} (from time {args.start})")
+        shares = {f"shorter_below_{t:g}": shorter_share(steps, t) for t in args.tolerances}
         rows += [{**r, **shares} for r in found]
     keys = list(rows[0])
     print(markdown_table(keys, [[f"{r[k]:.3g}" if isinstance(r[k], float) else str(r[k])

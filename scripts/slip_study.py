@@ -67,8 +67,9 @@ VARIANTS: dict[str, dict] = {
 
 #: the table's values when this study was run (2026-12-15) where they have
 #: changed since: the bidisperse scenes' step cap went from 5e-3 to 1e-2 s
-#: on 2026-12-15; pinned, so that the kept cases resume and stay comparable
-PINNED = {"max_delta_t": 5e-3}
+#: on 2026-12-15, and their outer correctors' p_rgh solves to the relative
+#: tolerance on 2026-12-24; pinned, so that the kept cases resume and stay comparable
+PINNED = {"max_delta_t": 5e-3, "relaxed_outer_pressure": False}
 
 STUDY = Study(VARIANTS, prefix="slip_")
 

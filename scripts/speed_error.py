@@ -180,8 +180,9 @@ DEFAULTS: dict[str, dict] = {
     # the table's defaults when this study started (2026-12-15), with the
     # step they had then: the bidisperse scenes' cap went to 1e-2 s on the
     # study's own evidence, and the variants measured before stay comparable
-    "current": {"max_delta_t": 5e-3},
-    "cell-centred-schaeffer": {**CELL_CENTRED_SCHAEFFER_DEFAULTS, "delta_t": 1e-3},
+    "current": {"max_delta_t": 5e-3, "relaxed_outer_pressure": False},
+    "cell-centred-schaeffer": {**CELL_CENTRED_SCHAEFFER_DEFAULTS, "delta_t": 1e-3,
+                               "relaxed_outer_pressure": False},
     # the scene table's size scene (the segregation closures, the 1e-2 s
     # cap) with every outer corrector's p_rgh solved to the end, as when
     # issue 25's levers were measured on it; its core builds over a

@@ -12,39 +12,30 @@ import math
 from datetime import datetime
 from pathlib import Path
 
+from cases.runstate import machine_boot
 from postprocess.io import RUN_STATUS
 from postprocess.tables import markdown_table, read_table, typed_row
 from speed_measures import (ERROR_KEYS, LACEY_TOL, MAP_TOL, MEASURE_VERSION, SAME_MESH,
                             SAME_MESH_KEYS, ComparedRun, errors, measure, within_tolerance)
 
 
-def _this_boot() -> tuple[str, float]:
-    """This machine's boot: its id and its start (seconds since the epoch); ("", inf) unknown."""
-    try:
-        boot_id = Path("/proc/sys/kernel/random/boot_id").read_text().strip()
-        btime = next(float(line.split()[1]) for line in Path("/proc/stat").read_text().splitlines()
-                     if line.startswith("btime "))
-    except (OSError, StopIteration, ValueError):
-        return "", math.inf
-    return boot_id, btime
-
-
 def boot_of(mtime: float) -> str:
     """The boot a run whose status was last written at ``mtime`` ran in: this one's id, or "".
 
-    A machine here is rebooted between working days and its speed differs
-    between boots by up to a factor of 2, so that two runs of one calendar
-    date are compared only where they ran in one boot.
+    For runs whose status predates :attr:`cases.runstate.RunStatus.boot_id`,
+    taken when the run is first measured and kept in its measures: "" for
+    one first measured in a later boot (unknown).
     """
-    boot_id, btime = _this_boot()
+    boot_id, btime = machine_boot()
     return boot_id if mtime >= btime else ""
 
 
 def same_machine_state(a: dict, b: dict) -> bool:
     """Whether two measures' wall times compare: one date and, where either knows it, one boot.
 
-    Measures from before boots were recorded (neither has one) compare by
-    their date alone; one with a boot and one without do not.
+    Two that know no boot (measured before boots were recorded, or first
+    measured in a later boot) compare by their date alone, as the tables
+    did before; one with a boot and one without do not.
     """
     if a.get("measured_on") != b.get("measured_on"):
         return False
@@ -196,12 +187,18 @@ def _measure_cases(names: list[str], cases: dict[str, Path], window_start: float
                           "wall_s_per_rev": math.nan, "version": MEASURE_VERSION,
                           "window_start": window_start}
             cache.write_text(json.dumps(cached, indent=1) + "\n")
+        # the boot the run ran in: its status's, else the one it was first
+        # measured in (kept in the measures), else this one if it ran in it
+        boot = (json.loads(status.read_text()).get("boot_id") or cached.get("boot_id")
+                or boot_of(status.stat().st_mtime))
+        if cached.get("boot_id") != boot:
+            cached["boot_id"] = boot
+            cache.write_text(json.dumps(cached, indent=1) + "\n")
         measured[name] = cached
         # the day the run last wrote its status: wall times measured on
         # other days (other loads of the machine) are not comparable
         measured[name]["measured_on"] = datetime.fromtimestamp(
             status.stat().st_mtime).date().isoformat()
-        measured[name]["boot_id"] = boot_of(status.stat().st_mtime)
     finished = {n for n, m in measured.items() if m["status"] == "finished" and "error" not in m}
     # only a finished run is compared: the others' solids fractions go now
     return measured, {n: c for n, c in opened.items() if n in finished}

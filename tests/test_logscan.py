@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from postprocess.cli import main as drum_post
-from postprocess.logscan import case_bounds, parse_bounds, step_bounds
+from postprocess.logscan import case_bounds, case_residuals, parse_bounds, step_bounds
 from postprocess.monitors import (monitored_maxima, read_monitor, solids_volume_drift,
                                   solids_volume_jumps)
 
@@ -131,7 +131,7 @@ def _pimple_step(time: float, residuals: list[float], iterations: list[int]) -> 
         lines += [f"PIMPLE: iteration {k}",
                   f"GAMG:  Solving for p_rgh, Initial residual = {r}, Final residual = 9e-08,"
                   f" No Iterations {n}",
-                  # a second pressure corrector's solve: not the one pimpleControl checks
+                  # a second pressure corrector's solve: the latest, which pimpleControl checks
                   f"GAMG:  Solving for p_rgh, Initial residual = {r / 10}, Final residual = 9e-08,"
                   " No Iterations 3",
                   "DILUPBiCGStab:  Solving for Theta.small, Initial residual = 0.5,"
@@ -149,14 +149,16 @@ def test_outer_residuals_by_corrector_from_a_rotated_log(tmp_path, capsys):
     (tmp_path / "log.reactingMultiphaseEulerFoam").write_text(
         _pimple_step(1.02, [0.06, 0.12, 0.03], [34, 24, 14])
         + _pimple_step(1.03, [0.5, 1.0], [36, 26]))   # ran 2: left out of the spread
-    rows = outer_residuals.corrector_rows(tmp_path, start=1.025)
+    steps = case_residuals(tmp_path)
+    assert [s.time for s in steps] == [1.0, 1.01, 1.02, 1.03]
+    rows = outer_residuals.corrector_rows(steps[3:])
     assert [r["corrector"] for r in rows] == [1, 2] and rows[0]["steps"] == 1
-    rows = outer_residuals.corrector_rows(tmp_path)
+    rows = outer_residuals.corrector_rows(steps)
     assert [r["corrector"] for r in rows] == [1, 2, 3] and rows[0]["steps"] == 3
-    assert rows[0]["initial_median"] == pytest.approx(0.06)
+    assert rows[0]["initial_median"] == pytest.approx(0.006)   # the corrector's last solve
     assert rows[1]["median_ratio_to_first"] == pytest.approx(2.0)
-    assert rows[2]["median_iterations"] == 12
-    assert outer_residuals.shorter_share(tmp_path, 0.1) == pytest.approx(0.5)
-    assert outer_residuals.shorter_share(tmp_path, 0.1, start=1.005) == pytest.approx(2 / 3)
-    with pytest.raises(SystemExit, match="no step from time 5"):
+    assert rows[2]["median_iterations"] == 12 + 3               # both pressure correctors'
+    assert outer_residuals.shorter_share(steps, 0.01) == pytest.approx(0.5)
+    assert outer_residuals.shorter_share(steps[1:], 0.01) == pytest.approx(2 / 3)
+    with pytest.raises(SystemExit, match="no step solves p_rgh"):
         outer_residuals.main([str(tmp_path), "--from", "5"])

@@ -425,7 +425,9 @@ def test_outer_residual_control_ends_the_outer_loop_once_p_rgh_has_converged(tmp
     # exactly when its first corrector's p_rgh solve started below the tolerance
     steps = case_residuals(cases[1.0])
     assert len(steps) == 20
-    assert all(len(s.initial) == (2 if s.initial[0] < 1.0 else 3) for s in steps)
+    # (a residual printed within round-off of the tolerance could go either way)
+    assert all(len(s.initial) == (2 if s.initial[0] < 1.0 else 3) for s in steps
+               if abs(s.initial[0] - 1.0) > 1e-5)
     assert 0 < counts[1.0][2] < 20
 
 

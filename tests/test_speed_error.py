@@ -88,11 +88,11 @@ def test_the_speed_up_is_over_the_study_s_setting_run_the_same_day(tmp_path):
     previous = tmp_path / "table.csv"
     today = datetime.date.today().isoformat()
 
-    import time
+    from cases.runstate import machine_boot
 
-    from speed_table import boot_of
-
-    this_boot = boot_of(time.time())
+    this_boot = machine_boot()[0]
+    if not this_boot:
+        pytest.skip("no /proc/sys/kernel/random/boot_id on this machine")
 
     def speed_up(study_day: str, boot: str | None = this_boot) -> float:
         study = {"variant": speed_error.STUDY, "status": "finished",
@@ -101,7 +101,6 @@ def test_the_speed_up_is_over_the_study_s_setting_run_the_same_day(tmp_path):
         rows = speed_error.table([name], {name: case}, 4.0, previous=previous)
         return next(r for r in rows if r["variant"] == name)["speed_up_vs_study"]
 
-    assert this_boot            # the variant just ran: in this boot
     assert speed_up(today) == 4.0
     assert math.isnan(speed_up("2026-01-01"))     # another day's wall time: not compared
     # the same date in another boot of the machine (another working day's
@@ -137,7 +136,8 @@ def test_variants_change_the_named_defaults_only():
 
     now = speed_error.variant_scene("maxCo 1, maxDeltaT 5e-3", 10.0, 0.25)
     assert now == load_scene("size", end_time=10.0, write_interval=0.25, stop_when_steady=False,
-                             max_delta_t=5e-3)
+                             max_delta_t=5e-3, relaxed_outer_pressure=False)
+    assert load_scene("size").relaxed_outer_pressure      # pinned against a later default
     old = speed_error.variant_scene("maxCo 0.5", 10.0, 0.25, "cell-centred-schaeffer")
     assert (old.face_momentum, old.friction_angle, old.delta_t, old.max_co) == (False, 40.0, 1e-3, 0.5)
     assert old.frictional_stress_model == "JohnsonJacksonSchaeffer"
