@@ -89,6 +89,20 @@ def solver_logs(case: Path) -> list[Path]:
     return pieces
 
 
+def case_log_lines(case: Path) -> Iterator[str]:
+    """The lines of all a case's solver log pieces, in the order written (:func:`solver_logs`).
+
+    Raises
+    ------
+    FileNotFoundError
+        If the case has no solver log (raised here, not when the lines are read).
+    """
+    logs = solver_logs(case)
+    if not logs:
+        raise FileNotFoundError(f"{case}: no solver log (log.<solver>): has it run?")
+    return _lines(logs)
+
+
 def _lines(paths: Iterable[Path]) -> Iterator[str]:
     for path in paths:
         opener = gzip.open if path.suffix == ".gz" else open
@@ -197,17 +211,8 @@ def step_residuals(lines: Iterable[str], field: str = "p_rgh") -> Iterator[StepR
 
 
 def case_residuals(case: Path, field: str = "p_rgh") -> list[StepResiduals]:
-    """:func:`step_residuals` over all solver log pieces of a case.
-
-    Raises
-    ------
-    FileNotFoundError
-        If the case has no solver log.
-    """
-    logs = solver_logs(case)
-    if not logs:
-        raise FileNotFoundError(f"{case}: no solver log (log.<solver>): has it run?")
-    return list(step_residuals(_lines(logs), field))
+    """:func:`step_residuals` over all solver log pieces of a case (:func:`case_log_lines`)."""
+    return list(step_residuals(case_log_lines(case), field))
 
 
 def _widen(old: tuple[float, float] | None, new: tuple[float, float]) -> tuple[float, float]:
@@ -261,14 +266,5 @@ def summarize(records: Iterable[StepBounds], tol: float = 0.01
 
 def case_bounds(case: Path, tol: float = 0.01
                 ) -> tuple[dict[str, BoundsSummary], list[StepBounds]]:
-    """:func:`summarize` over all solver log pieces of a case.
-
-    Raises
-    ------
-    FileNotFoundError
-        If the case has no solver log.
-    """
-    logs = solver_logs(case)
-    if not logs:
-        raise FileNotFoundError(f"{case}: no solver log (log.<solver>): has it run?")
-    return summarize(step_bounds(_lines(logs)), tol)
+    """:func:`summarize` over all solver log pieces of a case (:func:`case_log_lines`)."""
+    return summarize(step_bounds(case_log_lines(case)), tol)

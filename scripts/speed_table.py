@@ -172,33 +172,33 @@ def _measure_cases(names: list[str], cases: dict[str, Path], window_start: float
         case = cases[name]
         cache = case / "postProcessing" / "speed_error.json"
         status = case / RUN_STATUS
-        if not status.exists() or json.loads(status.read_text())["status"] == "running":
+        if not status.exists():
+            continue
+        record, mtime = json.loads(status.read_text()), status.stat().st_mtime
+        if record["status"] == "running":
             continue
         cached = json.loads(cache.read_text()) if cache.exists() else {}
-        if (not cached or cache.stat().st_mtime < status.stat().st_mtime
+        fresh = cached
+        if (not cached or cache.stat().st_mtime < mtime
                 or cached.get("version") != MEASURE_VERSION
                 or cached.get("window_start", window_start) != window_start):
             try:
                 opened[name] = DrumCase(case, keep=("alpha.",))
-                cached = measure(opened[name], window_start)
+                fresh = measure(opened[name], window_start)
             except (ValueError, RuntimeError, OSError) as err:  # e.g. diverged before a write
-                cached = {"status": json.loads(status.read_text())["status"], "error": str(err),
-                          "healthy": False,
-                          "wall_s_per_rev": math.nan, "version": MEASURE_VERSION,
-                          "window_start": window_start}
-            cache.write_text(json.dumps(cached, indent=1) + "\n")
+                fresh = {"status": record["status"], "error": str(err), "healthy": False,
+                         "wall_s_per_rev": math.nan, "version": MEASURE_VERSION,
+                         "window_start": window_start}
         # the boot the run ran in: its status's, else the one it was first
         # measured in (kept in the measures), else this one if it ran in it
-        boot = (json.loads(status.read_text()).get("boot_id") or cached.get("boot_id")
-                or boot_of(status.stat().st_mtime))
-        if cached.get("boot_id") != boot:
-            cached["boot_id"] = boot
-            cache.write_text(json.dumps(cached, indent=1) + "\n")
-        measured[name] = cached
+        boot = record.get("boot_id") or cached.get("boot_id") or boot_of(mtime)
+        if fresh is not cached or cached.get("boot_id") != boot:
+            fresh["boot_id"] = boot
+            cache.write_text(json.dumps(fresh, indent=1) + "\n")
+        measured[name] = fresh
         # the day the run last wrote its status: wall times measured on
         # other days (other loads of the machine) are not comparable
-        measured[name]["measured_on"] = datetime.fromtimestamp(
-            status.stat().st_mtime).date().isoformat()
+        measured[name]["measured_on"] = datetime.fromtimestamp(mtime).date().isoformat()
     finished = {n for n, m in measured.items() if m["status"] == "finished" and "error" not in m}
     # only a finished run is compared: the others' solids fractions go now
     return measured, {n: c for n, c in opened.items() if n in finished}
