@@ -33,9 +33,9 @@ import numpy as np
 from foamlib import FoamFile
 
 from cases.casefiles import read_scene
+from postprocess.logscan import SOLVING
 from postprocess.tables import markdown_table, write_table
 
-_SOLVE = re.compile(r"Solving for p_rgh, .* No Iterations (\d+)")
 
 
 def field(case: Path, time: str, name: str) -> np.ndarray:
@@ -68,7 +68,8 @@ def run_cap(source: Path, time: str, cap: int, steps: int, folder: Path) -> dict
     with open(folder / f"log.{solver}", "w") as log:
         subprocess.run([solver], cwd=folder, stdout=log, stderr=subprocess.STDOUT, check=True)
     wall = clock.monotonic() - tic
-    iterations = [int(n) for n in _SOLVE.findall((folder / f"log.{solver}").read_text())]
+    iterations = [int(n) for field, _, _, n in SOLVING.findall((folder / f"log.{solver}").read_text())
+                  if field == "p_rgh" and n]
     end = min((p.name for p in folder.iterdir() if p.is_dir() and p.name != time
                and re.fullmatch(r"[0-9.eE+-]+", p.name)), key=float)
     return {"cap": cap, "wall_s": wall, "solves": len(iterations),

@@ -101,6 +101,13 @@ REFERENCE = "22000 cells, maxCo 0.1"
 #: the model and loop variants; the slowest last (no solid-solid drag: a
 #: step of 2e-4 s; 22000 cells: 5.5 times the step's cost), the ones to
 #: leave out when short of time (``--only``).
+#: the study's fixed step
+_FIXED_STUDY_STEP = {"adjust_time_step": False, "delta_t": 1e-3}
+#: the size scene's solid-solid closures before the segregation closures
+#: (cases/scenes.toml until 2026-12-17): Syamlal's drag with Gera's
+#: hindrance, no segregation force, each solid's own collisional pressure
+_EARLIER_CLOSURES = {"solid_drag_model": "solidSolidSyamlal", "solid_hindrance_coefficient": 1e5,
+                     "segregation_stress_fraction": "none", "collisional_pressure": "phase"}
 VARIANTS: dict[str, dict] = {
     # (4.6 wall hours for 10 s on 2 ranks, measured; it resumed across checkouts from its
     # run archive)
@@ -109,7 +116,7 @@ VARIANTS: dict[str, dict] = {
     # its errors are the mesh's, and the scenes' mesh variants' are also
     # taken against it
     "maxCo 0.1": {"max_co": 0.1},
-    "fixed dt 1e-3 (study)": {"adjust_time_step": False, "delta_t": 1e-3},
+    "fixed dt 1e-3 (study)": dict(_FIXED_STUDY_STEP),
     "maxCo 1, maxDeltaT 5e-3": {},
     "1 outer corrector": {"n_outer_correctors": 1},
     # the bidisperse scenes' step cap, chosen from this table
@@ -166,6 +173,32 @@ VARIANTS: dict[str, dict] = {
     # the alpha equations (a fifth of a step): one MULES sub-cycle, not 2
     "maxDeltaT 1e-2, relaxed outer pressure, 1 alpha sub-cycle": {
         "max_delta_t": 1e-2, "relaxed_outer_pressure": True, "n_alpha_subcycles": 1},
+    # the default with the drag's implicit elimination between the phases
+    "maxDeltaT 1e-2, relaxed outer pressure, partial elimination": {
+        "max_delta_t": 1e-2, "relaxed_outer_pressure": True, "partial_elimination": True},
+    # the step's error under the segregation closures, on the coarse mesh
+    # (a revolution in minutes): without partial elimination v1912 takes
+    # the drag from the other phases' fluxes of the previous outer
+    # corrector, and the dense bed's solid-solid drag (K dt >> alpha rho)
+    # is then far from converged in three correctors; the drag's implicit
+    # elimination removes that lag
+    "1400 cells, partial elimination": {"cells": 1400, "partial_elimination": True},
+    "1400 cells, fixed dt 1e-3": {"cells": 1400, "adjust_time_step": False, "delta_t": 1e-3},
+    "1400 cells, fixed dt 1e-3, partial elimination": {
+        "cells": 1400, "adjust_time_step": False, "delta_t": 1e-3, "partial_elimination": True},
+    "1400 cells, maxCo 0.1": {"cells": 1400, "max_co": 0.1},
+    "1400 cells, maxCo 0.1, partial elimination": {"cells": 1400, "max_co": 0.1,
+                                                   "partial_elimination": True},
+    # which segregation closure lets Theta run away at the study's step on
+    # the scenes' mesh (a short horizon: it shows within 2 s): each one
+    # taken back to the earlier default, one at a time, then all of them
+    "fixed dt 1e-3, phase collisional pressure": {**_FIXED_STUDY_STEP,
+                                                  "collisional_pressure": "phase"},
+    "fixed dt 1e-3, no segregation force": {**_FIXED_STUDY_STEP,
+                                            "segregation_stress_fraction": "none"},
+    "fixed dt 1e-3, no mixture-theory pressure term": {**_FIXED_STUDY_STEP,
+                                                       "segregation_mixture_pressure": False},
+    "fixed dt 1e-3, earlier closures": {**_FIXED_STUDY_STEP, **_EARLIER_CLOSURES},
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: the finest step on the scenes' mesh, while the reference is on a finer

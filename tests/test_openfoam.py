@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import re
 import shutil
 
 import numpy as np
@@ -15,6 +14,7 @@ from cases.generate import generate
 from cases.run import run_case, written_times
 from cases.scene import load_scene
 from postprocess.io import DrumCase, _boundary, _faces
+from postprocess.logscan import SOLVING
 
 from conftest import requires_openfoam, run
 
@@ -150,9 +150,8 @@ def test_virtual_mass_is_selected_for_each_solid_in_the_air(coarse_case, tmp_pat
 
 def _p_rgh_solves(log: str) -> list[tuple[float, float, int]]:
     """(initial residual, final residual, iterations) of every p_rgh solve of a solver log."""
-    found = re.findall(r"Solving for p_rgh, Initial residual = ([-+.eE0-9]+),"
-                       r" Final residual = ([-+.eE0-9]+), No Iterations (\d+)", log)
-    return [(float(a), float(b), int(n)) for a, b, n in found]
+    return [(float(a), float(b), int(n)) for field, a, b, n in SOLVING.findall(log)
+            if field == "p_rgh" and n]
 
 
 def test_relaxed_outer_pressure_leaves_the_final_solve_to_the_last_outer_corrector(
