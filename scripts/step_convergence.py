@@ -9,7 +9,7 @@ two solids) and puts side by side what changes with the step:
   an early window (which a run stopped part way may reach) and over the
   study's window (``postProcessing/bed.csv``, ``drum-post report``);
 - ``wall_rotation_3s``: how fast the bed's wall cells turn at 3 s, as a
-  share of the drum's speed (``passive_rotation_small`` in ``bed.csv``):
+  share of the drum's speed (``passive_rotation_<first solid>`` in ``bed.csv``):
   how quickly the bed at rest is spun up by the wall;
 - ``theta_max_start``, ``theta_max``: the largest granular temperature of
   either solid over the first ``--start`` seconds and over all the times
@@ -58,10 +58,11 @@ def _mean_over(rows: list[dict], key: str, lo: float, hi: float) -> float:
 
 
 def _at(rows: list[dict], key: str, time: float) -> float:
-    """``key`` at the written time nearest ``time`` (nan beyond the run)."""
-    if not rows or float(rows[-1]["time"]) < time:
+    """``key`` at the written time nearest ``time``; nan if none is within 10 % of it."""
+    near = [r for r in rows if abs(float(r["time"]) - time) <= 0.1 * time]
+    if not near:
         return math.nan
-    return float(min(rows, key=lambda r: abs(float(r["time"]) - time))[key])
+    return float(min(near, key=lambda r: abs(float(r["time"]) - time))[key])
 
 
 def _radial_index_rev1(case: Path) -> float:
@@ -99,7 +100,7 @@ def measure(case: Path, early: tuple[float, float], window: tuple[float, float],
         "mean_dt_s": status["sim_seconds_total"] / steps if steps else math.nan,
         "angle_early_deg": _mean_over(rows, "angle_deg", *early),
         "angle_window_deg": _mean_over(rows, "angle_deg", *window),
-        "wall_rotation_3s": _at(rows, "passive_rotation_small", 3.0),
+        "wall_rotation_3s": _at(rows, f"passive_rotation_{solids[0]}", 3.0),
         "theta_max_start": theta_start, "theta_max": theta_all,
         "spray_cells": spray, "solids_speed_max_mps": speed,
         "radial_index_rev1": _radial_index_rev1(case),
