@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Callable
 from foamlib import FoamFile
 
 # the run record, shared with cases.dem; re-exported (callers import RunError from here)
-from cases.runstate import RunError, RunStatus, format_seconds
+from cases.runstate import RunError, RunStatus, carried_boots, format_seconds
 from postprocess.io import live_driver_pid, run_status, time_folder, time_folders
 from postprocess.logscan import SOLVING, TIME, out_of_bounds, parse_bounds
 
@@ -459,6 +459,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                        if resume_from else math.nan,
                        steps_total=int(previous.get("steps_total", previous.get("steps", 0)))
                        if resume_from else 0)
+    status.boots = carried_boots(previous, status.boot_id) if resume_from else [status.boot_id]
     log_path = case / f"log.{solver}"
     status_path.write_text(json.dumps(asdict(status), indent=2) + "\n")   # "running"
     prep, cmd = _commands(case, solver, scene.n_procs)

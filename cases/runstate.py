@@ -55,10 +55,33 @@ class RunStatus:
     log_tail: list[str] = field(default_factory=list)
     #: the machine's boot this invocation ran in (:func:`machine_boot`)
     boot_id: str = field(default_factory=lambda: machine_boot()[0])
+    #: the boots of all invocations, each once, in order; "" for invocations
+    #: that recorded none (:func:`carried_boots`)
+    boots: list[str] = field(default_factory=list)
 
     @property
     def revolutions(self) -> float:
         return self.sim_time / self.period if self.period else math.nan
+
+
+def carried_boots(previous: dict, boot_id: str) -> list[str]:
+    """The boots of a resumed run's invocations: ``previous`` record's, then ``boot_id`` if new.
+
+    A record from before boots were listed gives its own ``boot_id``, or ""
+    (unknown) if it has none either: a run resumed across boots then lists
+    more than one, and its wall time is not one boot's.
+
+    Examples
+    --------
+    >>> carried_boots({"boots": ["a"], "boot_id": "a"}, "a")
+    ['a']
+    >>> carried_boots({"boot_id": "a"}, "b")
+    ['a', 'b']
+    >>> carried_boots({}, "b")
+    ['', 'b']
+    """
+    boots = list(previous.get("boots") or [previous.get("boot_id", "")])
+    return boots if boot_id in boots else boots + [boot_id]
 
 
 def format_seconds(s: float) -> str:

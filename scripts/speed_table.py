@@ -30,17 +30,32 @@ def boot_of(mtime: float) -> str:
     return boot_id if mtime >= btime else ""
 
 
+#: the boot of a run resumed across boots: its wall time is no one boot's
+SEVERAL_BOOTS = "several"
+
+
+def run_boot(record: dict) -> str:
+    """The boot a run's record says it ran in: its ``boot_id``, or :data:`SEVERAL_BOOTS`.
+
+    A record that lists more than one boot (:func:`cases.runstate.carried_boots`)
+    ran in several; one that lists none gives its ``boot_id`` ("" if none).
+    """
+    boots = record.get("boots") or []
+    return SEVERAL_BOOTS if len(boots) > 1 else record.get("boot_id", "")
+
+
 def same_machine_state(a: dict, b: dict) -> bool:
     """Whether two measures' wall times compare: one date and, where either knows it, one boot.
 
     Two that know no boot (measured before boots were recorded, or first
     measured in a later boot) compare by their date alone, as the tables
-    did before; one with a boot and one without do not.
+    did before; one with a boot and one without do not, nor does one that
+    ran in several boots with any.
     """
     if a.get("measured_on") != b.get("measured_on"):
         return False
     boots = (a.get("boot_id", ""), b.get("boot_id", ""))
-    return boots[0] == boots[1]
+    return SEVERAL_BOOTS not in boots and boots[0] == boots[1]
 
 
 def pareto(rows: list[dict], x: str = "wall_s_per_rev", y: str = "map_l1_rel") -> set[str]:
@@ -191,7 +206,7 @@ def _measure_cases(names: list[str], cases: dict[str, Path], window_start: float
                          "window_start": window_start}
         # the boot the run ran in: its status's, else the one it was first
         # measured in (kept in the measures), else this one if it ran in it
-        boot = record.get("boot_id") or cached.get("boot_id") or boot_of(mtime)
+        boot = run_boot(record) or cached.get("boot_id") or boot_of(mtime)
         if fresh is not cached or cached.get("boot_id") != boot:
             fresh["boot_id"] = boot
             cache.write_text(json.dumps(fresh, indent=1) + "\n")

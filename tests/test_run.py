@@ -277,3 +277,13 @@ def test_a_parallel_run_s_peak_memory_is_its_ranks_summed():
         subprocess.run(["pkill", "-P", str(launcher.pid)])     # the children first
         launcher.kill()
         launcher.wait()
+
+
+def test_a_resumed_run_lists_each_boot_it_ran_in_once():
+    from cases.runstate import carried_boots
+
+    assert carried_boots({"boots": ["a"], "boot_id": "a"}, "a") == ["a"]
+    assert carried_boots({"boots": ["a", "b"], "boot_id": "b"}, "a") == ["a", "b"]
+    # a record from before boots were listed: its own boot, or one unknown
+    assert carried_boots({"boot_id": "a"}, "b") == ["a", "b"]
+    assert carried_boots({"status": "interrupted"}, "b") == ["", "b"]

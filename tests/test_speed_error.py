@@ -30,10 +30,12 @@ def test_pareto_front_keeps_only_undominated_variants():
     assert speed_error.pareto(rows) == {"cheap, bad", "dear, good", "middle"}
 
 
-def _measured_case(case, status: str, wall_s_per_rev: float):
-    """A variant's folder with the run status and cached measures a run leaves (no fields)."""
+def _measured_case(case, status: str, wall_s_per_rev: float, **record):
+    """A variant's folder with the run status (``record`` added) and cached measures a run
+    leaves (no fields)."""
     (case / "postProcessing").mkdir(parents=True, exist_ok=True)
-    (case / "postProcessing" / "run_status.json").write_text(json.dumps({"status": status}))
+    (case / "postProcessing" / "run_status.json").write_text(
+        json.dumps({"status": status, **record}))
     # cached, so that table() reads no case
     (case / "postProcessing" / "speed_error.json").write_text(json.dumps(
         {"status": status, "healthy": status != "diverged", "wall_s_per_rev": wall_s_per_rev,
@@ -107,6 +109,10 @@ def test_the_speed_up_is_over_the_study_s_setting_run_the_same_day(tmp_path):
     # machine), or a study measured before boots were recorded: not compared
     assert math.isnan(speed_up(today, "another-boot"))
     assert math.isnan(speed_up(today, None))
+    # a run resumed across boots (its last invocation in this one): its wall
+    # time is no one boot's, so not compared with the study's either
+    _measured_case(case, "finished", 1000.0, boot_id=this_boot, boots=["", this_boot])
+    assert math.isnan(speed_up(today))
 
 
 def test_the_default_is_the_cheapest_finished_variant_within_the_tolerance():
