@@ -152,6 +152,22 @@ def test_variants_change_the_named_defaults_only():
     assert schaeffer.face_momentum is True
 
 
+def test_the_step_and_closure_variants_are_valid_scenes_under_the_segregation_defaults():
+    """Their overrides name scene parameters with valid values (the scene's checks)."""
+    names = [n for n in speed_error.VARIANTS
+             if n.startswith(("1400 cells", "fixed dt 1e-3", "maxDeltaT 1e-2", "maxCo"))]
+    assert "fixed dt 1e-3, phase collisional pressure" in names
+    for name in names:
+        scene = speed_error.variant_scene(name, 2.0, 0.25, "segregation")
+        assert scene.relaxed_outer_pressure is bool(speed_error.VARIANTS[name].get(
+            "relaxed_outer_pressure", False))
+    toggled = speed_error.variant_scene("fixed dt 1e-3, earlier closures", 2.0, 0.25,
+                                        "segregation")
+    assert (toggled.solid_drag_model, toggled.segregation_stress_fraction,
+            toggled.collisional_pressure, toggled.delta_t, toggled.adjust_time_step) == (
+        "solidSolidSyamlal", "none", "phase", 1e-3, False)
+
+
 @requires_openfoam
 @pytest.mark.openfoam
 @pytest.mark.slow
