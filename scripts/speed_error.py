@@ -199,6 +199,8 @@ VARIANTS: dict[str, dict] = {
     "fixed dt 1e-3, no mixture-theory pressure term": {**_FIXED_STUDY_STEP,
                                                        "segregation_mixture_pressure": False},
     "fixed dt 1e-3, earlier closures": {**_FIXED_STUDY_STEP, **_EARLIER_CLOSURES},
+    # the same runaway with Theta in local equilibrium (no transport of it)?
+    "fixed dt 1e-3, equilibrium Theta": {**_FIXED_STUDY_STEP, "equilibrium": True},
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: the finest step on the scenes' mesh, while the reference is on a finer
