@@ -92,6 +92,13 @@ from speed_measures import MEASURE_VERSION, SAME_MESH, ComparedRun, measure  # n
 SCENE = "size"
 #: the issue's reference: the 21824-cell mesh at maxCo 0.1, on 2 ranks
 REFERENCE = "22000 cells, maxCo 0.1"
+#: the study's fixed step
+_FIXED_STUDY_STEP = {"adjust_time_step": False, "delta_t": 1e-3}
+#: the size scene's solid-solid closures before the segregation closures
+#: (cases/scenes.toml until 2026-12-17): Syamlal's drag with Gera's
+#: hindrance, no segregation force, each solid's own collisional pressure
+_EARLIER_CLOSURES = {"solid_drag_model": "solidSolidSyamlal", "solid_hindrance_coefficient": 1e5,
+                     "segregation_stress_fraction": "none", "collisional_pressure": "phase"}
 #: name -> overrides of the size scene, run in this order; the model and
 #: loop variants keep the time step of the scenes when the study started
 #: (maxCo 1, maxDeltaT 5e-3), "maxCo 1, maxDeltaT 5e-3". The reference and
@@ -101,13 +108,6 @@ REFERENCE = "22000 cells, maxCo 0.1"
 #: the model and loop variants; the slowest last (no solid-solid drag: a
 #: step of 2e-4 s; 22000 cells: 5.5 times the step's cost), the ones to
 #: leave out when short of time (``--only``).
-#: the study's fixed step
-_FIXED_STUDY_STEP = {"adjust_time_step": False, "delta_t": 1e-3}
-#: the size scene's solid-solid closures before the segregation closures
-#: (cases/scenes.toml until 2026-12-17): Syamlal's drag with Gera's
-#: hindrance, no segregation force, each solid's own collisional pressure
-_EARLIER_CLOSURES = {"solid_drag_model": "solidSolidSyamlal", "solid_hindrance_coefficient": 1e5,
-                     "segregation_stress_fraction": "none", "collisional_pressure": "phase"}
 VARIANTS: dict[str, dict] = {
     # (4.6 wall hours for 10 s on 2 ranks, measured; it resumed across checkouts from its
     # run archive)

@@ -16,7 +16,7 @@ two solids) and puts side by side what changes with the step:
   on disk [m2/s2] (the written ``Theta.*`` fields; nan where a thinned or
   restored run has no time that early);
 - ``spray_cells``, ``solids_speed_max_mps``: at the last write within the
-  early window, the cells of total solids fraction between 0.05 and 0.4
+  early window (nan without one), the cells of total solids fraction between 0.05 and 0.4
   (the grains thrown over the bed) and the fastest solid's speed;
 - ``radial_index_rev1``: the radial index about the circulation centre over
   the first revolution (``postProcessing/core_revolutions.csv``,
@@ -79,17 +79,21 @@ def measure(case: Path, early: tuple[float, float], window: tuple[float, float],
     """One row of the table for ``case`` (see the module docstring)."""
     c = as_case(case)
     status = run_status(case)
-    steps = status.get("steps_total", status["steps"])
+    if "sim_seconds_total" not in status:
+        raise SystemExit(f"{case}: no run record (postProcessing/run_status.json): not a run of"
+                         " 'drum-case run'")
+    steps = status.get("steps_total", status.get("steps", 0))
     rows = _bed_rows(case)
     solids = c.solid_phases
-    # the times on disk: a thinned or restored run may have lost its early ones
-    times = [t for t in c.times() if t > 0]
+    # the times on disk that keep Theta: a thinned or restored run may have lost its early ones
+    times = [t for t in c.times(complete_for=tuple(
+        f"{f}.{p}" for p in solids for f in ("alpha", "U", "Theta"))) if t > 0]
     theta = {t: max(float(np.max(c.field(f"Theta.{p}", t))) for p in solids) for t in times}
     early_theta = [v for t, v in theta.items() if t <= start + 1e-9]
     theta_start = max(early_theta) if early_theta else math.nan
     theta_all = max(theta.values()) if theta else math.nan
     spray, speed = math.nan, math.nan
-    in_early = [t for t in times if t <= early[1] + 1e-9]
+    in_early = [t for t in times if early[0] - 1e-9 <= t <= early[1] + 1e-9]
     if in_early:
         t = in_early[-1]
         alpha = sum(c.field(f"alpha.{p}", t) for p in solids)
@@ -125,6 +129,8 @@ def main(argv: list[str] | None = None) -> int:
     for name, (lo, hi) in (("--early", args.early), ("--window", args.window)):
         if not lo < hi:
             parser.error(f"{name} must be an increasing pair, got {lo} {hi}")
+    if args.start <= 0:
+        parser.error(f"--start must be positive, got {args.start}")
     missing = [str(c) for c in args.cases if not c.is_dir()]
     if missing:
         parser.error(f"no such case folder: {', '.join(missing)}")

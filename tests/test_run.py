@@ -228,6 +228,8 @@ def test_a_stop_requested_before_the_solver_starts_runs_nothing(tmp_path, monkey
     status = json.loads((case / "postProcessing" / "run_status.json").read_text())
     assert status["status"] == "interrupted" and "before the solver started" in status["message"]
     assert not (case / "log.reactingMultiphaseEulerFoam").exists()
+    # a fresh run's record lists the one boot it ran in
+    assert status["boots"] == [status["boot_id"]]
 
 
 def test_a_parallel_run_s_peak_memory_is_its_ranks_summed():

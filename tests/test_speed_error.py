@@ -109,8 +109,11 @@ def test_the_speed_up_is_over_the_study_s_setting_run_the_same_day(tmp_path):
     # machine), or a study measured before boots were recorded: not compared
     assert math.isnan(speed_up(today, "another-boot"))
     assert math.isnan(speed_up(today, None))
-    # a run resumed across boots (its last invocation in this one): its wall
-    # time is no one boot's, so not compared with the study's either
+    # a run resumed within this boot keeps its speed-up; one resumed across
+    # boots (its last invocation in this one) has a wall time that is no one
+    # boot's, so it is not compared with the study's either
+    _measured_case(case, "finished", 1000.0, boot_id=this_boot, boots=[this_boot])
+    assert speed_up(today) == 4.0
     _measured_case(case, "finished", 1000.0, boot_id=this_boot, boots=["", this_boot])
     assert math.isnan(speed_up(today))
 
