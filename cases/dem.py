@@ -479,7 +479,8 @@ def run_dem(case: Path, resume: bool = True, end_time: float | None = None,
                        sim_seconds_total=float(previous.get("sim_seconds_total", 0.0))
                        if resumed else 0.0,
                        steps_total=int(previous.get("steps_total", 0)) if resumed else 0)
-    status.boots = carried_boots(previous, status.boot_id) if resumed else [status.boot_id]
+    if resumed:
+        status.boots = carried_boots(previous, status.boot_id)
     status_path.write_text(json.dumps(asdict(status), indent=2) + "\n")
     log_path = case / "log.lmp"
     mode = "a" if resumed and log_path.exists() else "w"

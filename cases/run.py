@@ -459,7 +459,8 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
                        if resume_from else math.nan,
                        steps_total=int(previous.get("steps_total", previous.get("steps", 0)))
                        if resume_from else 0)
-    status.boots = carried_boots(previous, status.boot_id) if resume_from else [status.boot_id]
+    if resume_from:
+        status.boots = carried_boots(previous, status.boot_id)
     log_path = case / f"log.{solver}"
     status_path.write_text(json.dumps(asdict(status), indent=2) + "\n")   # "running"
     prep, cmd = _commands(case, solver, scene.n_procs)

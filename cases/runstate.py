@@ -56,8 +56,8 @@ class RunStatus:
     #: the machine's boot this invocation ran in (:func:`machine_boot`)
     boot_id: str = field(default_factory=lambda: machine_boot()[0])
     #: the boots of all invocations, each once, in order; "" for invocations
-    #: that recorded none (:func:`carried_boots`)
-    boots: list[str] = field(default_factory=list)
+    #: that recorded none (a resumed run's: :func:`carried_boots`)
+    boots: list[str] = field(default_factory=lambda: [machine_boot()[0]])
 
     @property
     def revolutions(self) -> float:
