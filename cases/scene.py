@@ -172,6 +172,12 @@ class Scene:
     #: weights the smaller solid by (d_ns/d_s)^3, then drives no
     #: segregation; src/ multiSolidKineticTheory)
     collisional_pressure: str = "phase"
+    #: multi-solid library, collisional_pressure "mixture" only: the total
+    #: solids fractions where the mixture's collisional part of pPrime starts
+    #: (weight 0) and takes over (weight 1), linear between; the phase's own
+    #: in the dilute spray below
+    mixture_pressure_alpha0: float = 0.05
+    mixture_pressure_alpha1: float = 0.1
     max_nut: float = 1000.0
     #: multi-solid JohnsonJacksonSchaeffer only: the velocity fluctuations'
     #: strain rate Theta/d^2 in the frictional viscosity (Srivastava and
@@ -703,6 +709,11 @@ def validate(scene: Scene) -> None:
     if scene.friction_pressure not in FRICTION_PRESSURES:
         raise SceneError(f"parameter 'friction_pressure' must be one of {FRICTION_PRESSURES},"
                          f" got {scene.friction_pressure!r}")
+    if not 0.0 <= scene.mixture_pressure_alpha0 < scene.mixture_pressure_alpha1 <= scene.alpha_max:
+        raise SceneError("parameters 'mixture_pressure_alpha0' and 'mixture_pressure_alpha1' must"
+                         " satisfy 0 <= mixture_pressure_alpha0 < mixture_pressure_alpha1 <="
+                         f" alpha_max ({scene.alpha_max}), got {scene.mixture_pressure_alpha0}"
+                         f" and {scene.mixture_pressure_alpha1}")
     for key in ("friction_stress", "collisional_pressure"):
         if getattr(scene, key) not in CLOSURE_SHARES:
             raise SceneError(f"parameter '{key}' must be one of {CLOSURE_SHARES},"

@@ -156,6 +156,10 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     # meshes, and the scaled drum's sensitivity to the stress fraction's kappa
     "default closures": ({}, None),
     "default closures, 5456 cells": ({}, 5500),
+    # the mixture's collisional part from a solids fraction of 0.15 (weight
+    # 1 at alphaMinFriction): the default ramp's Theta runs away at 1e-3 s
+    "default closures, 5456 cells, mixture pressure from 0.15 to 0.25": (
+        {"mixture_pressure_alpha0": 0.15, "mixture_pressure_alpha1": 0.25}, 5500),
     # on both cores: two ranks pay off best at this size (benchmarks.md)
     "default closures, 21824 cells": ({"n_procs": 2}, 22000),
     # one PIMPLE outer corrector instead of 3 (issue 25's outer-loop lever)

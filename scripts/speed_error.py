@@ -201,6 +201,15 @@ VARIANTS: dict[str, dict] = {
     "fixed dt 1e-3, earlier closures": {**_FIXED_STUDY_STEP, **_EARLIER_CLOSURES},
     # the same runaway with Theta in local equilibrium (no transport of it)?
     "fixed dt 1e-3, equilibrium Theta": {**_FIXED_STUDY_STEP, "equilibrium": True},
+    # the mixture's collisional part from a denser solids fraction: the
+    # runaway's hot cells lie in the default ramp (0.05 to 0.1)
+    "fixed dt 1e-3, mixture pressure from 0.1 to 0.2": {
+        **_FIXED_STUDY_STEP, "mixture_pressure_alpha0": 0.1, "mixture_pressure_alpha1": 0.2},
+    "fixed dt 1e-3, mixture pressure from 0.15 to 0.25": {
+        **_FIXED_STUDY_STEP, "mixture_pressure_alpha0": 0.15, "mixture_pressure_alpha1": 0.25},
+    # and the default's step under that ramp, against it
+    "maxCo 1, maxDeltaT 1e-2, mixture pressure from 0.15 to 0.25": {
+        "max_delta_t": 0.01, "mixture_pressure_alpha0": 0.15, "mixture_pressure_alpha1": 0.25},
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: the finest step on the scenes' mesh, while the reference is on a finer

@@ -111,12 +111,19 @@ def closure_case_pprime(tmp_path_factory):
                        friction_angle=PHI, closure_diagnostics=True)
 
 
+#: the mixture weight's ramp of the pPrime box, not the default (0.05, 0.1),
+#: so that the test shows the coefficients are read
+MIXTURE_RAMP = (0.1, 0.3)
+
+
 @pytest.fixture(scope="module")
 def closure_case_pprime_mixture(tmp_path_factory):
     """The same with the mixture's collisional part in pPrime (collisionalPressure mixture)."""
     return closure_run(tmp_path_factory.mktemp("closures_pp_mix"), "closures_pp_mix",
                        friction_angle=PHI, closure_diagnostics=True,
-                       collisional_pressure="mixture")
+                       collisional_pressure="mixture",
+                       mixture_pressure_alpha0=MIXTURE_RAMP[0],
+                       mixture_pressure_alpha1=MIXTURE_RAMP[1])
 
 
 @pytest.fixture(scope="module")
@@ -274,7 +281,8 @@ def test_phase_pressure_derivative(closure_case_pprime, closure_case_pprime_mixt
     """pPrime_s: its collisional part is dP_s/dalpha_s of eq 7 at fixed
     composition (phase); under collisionalPressure mixture the mixture's
     sum_n phi_n of those takes its place with the weight w, 0 below a
-    solids fraction of 0.05, 1 above 0.1; the frictional part pf' is the
+    solids fraction of alphaMixturePressure0, 1 above alphaMixturePressure1
+    (here MIXTURE_RAMP, not the defaults); the frictional part pf' is the
     same for every solid and cancels in the differences used here."""
     solids, field = closure_case_pprime
     _, field_mix = closure_case_pprime_mixture
@@ -291,8 +299,9 @@ def test_phase_pressure_derivative(closure_case_pprime, closure_case_pprime_mixt
     expected = (own[0] - own[1])[cells]
     worst = np.max(np.abs((own_c[0] - own_c[1])[cells] - expected)) / np.max(np.abs(expected))
     assert worst < 1e-5, f"pPrime_small - pPrime_large off by {worst:.2e} of its largest"
-    # the mixture's part, weighted: 0 below a solids fraction of 0.05, 1 above 0.1
-    w = np.clip((alphas - 0.05) / 0.05, 0.0, 1.0)
+    # the mixture's part, weighted: 0 below the ramp, 1 above it, linear in it
+    lo, hi = MIXTURE_RAMP
+    w = np.clip((alphas - lo) / (hi - lo), 0.0, 1.0)
     assert (w == 0).sum() >= 2 and (w == 1).sum() >= 3 and ((w > 0) & (w < 1)).sum() >= 1
     mean = sum(p * c for p, c in zip(phi, own_c))
     for k, name in enumerate(("small", "large")):

@@ -44,6 +44,8 @@ def test_every_scene_of_the_table_is_valid():
     ({"friction_pressure": "kinetic"}, "'friction_pressure'"),
     ({"friction_stress": "shared"}, "'friction_stress'"),
     ({"collisional_pressure": "kinetic"}, "'collisional_pressure'"),
+    ({"mixture_pressure_alpha0": 0.1}, "'mixture_pressure_alpha0'"),
+    ({"mixture_pressure_alpha1": 0.7}, "'mixture_pressure_alpha1'"),
     ({"segregation_pressure_gradient": "wieght"}, "'segregation_pressure_gradient'"),
     ({"segregation_gate": "dilute"}, "'segregation_gate'"),
     ({"friction_pressure": "total", "solver": "twoPhaseEulerFoam",

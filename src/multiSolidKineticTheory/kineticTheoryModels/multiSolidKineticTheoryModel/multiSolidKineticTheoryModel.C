@@ -105,6 +105,8 @@ Foam::RASModels::multiSolidKineticTheoryModel::multiSolidKineticTheoryModel
     totalFrictionPressure_(false),
     mixtureFrictionStress_(false),
     mixtureCollisionalPressure_(false),
+    alphaMixturePressure0_(0.05),
+    alphaMixturePressure1_(0.1),
     writeFields_(coeffDict_.lookupOrDefault<Switch>("writeFields", false)),
     cachePressurePrime_
     (
@@ -281,6 +283,8 @@ void Foam::RASModels::multiSolidKineticTheoryModel::checkConsistent
          || other.totalFrictionPressure_ != totalFrictionPressure_
          || other.mixtureFrictionStress_ != mixtureFrictionStress_
          || other.mixtureCollisionalPressure_ != mixtureCollisionalPressure_
+         || other.alphaMixturePressure0_ != alphaMixturePressure0_
+         || other.alphaMixturePressure1_ != alphaMixturePressure1_
         )
         {
             FatalErrorInFunction
@@ -288,8 +292,8 @@ void Foam::RASModels::multiSolidKineticTheoryModel::checkConsistent
                 << other.phase_.name() << " must share continuousPhase, "
                 << "alphaMax, alphaMinFriction, radialModel, "
                 << "frictionalStressModel, frictionPressure, "
-                << "frictionStress and collisionalPressure: they are "
-                << "one mixture"
+                << "frictionStress, collisionalPressure and "
+                << "alphaMixturePressure0/1: they are one mixture"
                 << exit(FatalError);
         }
     }
@@ -445,6 +449,25 @@ void Foam::RASModels::multiSolidKineticTheoryModel::readChoices
         readChoice(dict, "frictionStress", "phase", "mixture");
     mixtureCollisionalPressure_ =
         readChoice(dict, "collisionalPressure", "phase", "mixture");
+
+    alphaMixturePressure0_ =
+        dict.lookupOrDefault<scalar>("alphaMixturePressure0", 0.05);
+    alphaMixturePressure1_ =
+        dict.lookupOrDefault<scalar>("alphaMixturePressure1", 0.1);
+    if
+    (
+        alphaMixturePressure0_ < 0
+     || alphaMixturePressure1_ <= alphaMixturePressure0_
+     || alphaMixturePressure1_ > alphaMax_.value()
+    )
+    {
+        FatalIOErrorInFunction(dict)
+            << "alphaMixturePressure0 " << alphaMixturePressure0_
+            << " and alphaMixturePressure1 " << alphaMixturePressure1_
+            << " must satisfy 0 <= alphaMixturePressure0 < "
+            << "alphaMixturePressure1 <= alphaMax " << alphaMax_.value()
+            << exit(FatalIOError);
+    }
 }
 
 
@@ -855,11 +878,20 @@ Foam::RASModels::multiSolidKineticTheoryModel::calcMixturePressurePrime() const
 Foam::tmp<Foam::volScalarField>
 Foam::RASModels::multiSolidKineticTheoryModel::mixtureWeight() const
 {
-    // 0 below a solids fraction of 0.05, 1 above 0.1, linear between: the
-    // mixture's collisional part wherever the grains form a bed, the
-    // phase's own in the dilute spray over it
-    const dimensionedScalar a0("alphaMixturePressure0", dimless, 0.05);
-    return min(max((alphas() - a0)/a0, scalar(0)), scalar(1));
+    // 0 below alphaMixturePressure0, 1 above alphaMixturePressure1, linear
+    // between: the mixture's collisional part wherever the grains form a
+    // bed, the phase's own in the dilute spray over it
+    const dimensionedScalar a0
+    (
+        "alphaMixturePressure0", dimless, alphaMixturePressure0_
+    );
+    const dimensionedScalar da
+    (
+        "alphaMixturePressureWidth",
+        dimless,
+        alphaMixturePressure1_ - alphaMixturePressure0_
+    );
+    return min(max((alphas() - a0)/da, scalar(0)), scalar(1));
 }
 
 

@@ -97,8 +97,11 @@ Description
     layer towards the free surface, against kinetic sieving. With mixture,
     the share of the contact pressure is left to the segregation closure
     (liftModels/solidSolidSegregation). The mixture's part applies where
-    the grains form a bed: its weight rises from 0 at a solids fraction of
-    0.05 to 1 at 0.1, the phase's own taking the rest; in the dilute spray
+    the grains form a bed: its weight w rises linearly from 0 at a total
+    solids fraction alphaMixturePressure0 (default 0.05) to 1 at
+    alphaMixturePressure1 (default 0.1), the phase's own taking the rest,
+        pPrime_s,coll = w sum_n phi_n pPrime_n,coll + (1 - w) pPrime_s,coll;
+    in the dilute spray
     an algebraic (equilibrium) Theta can reach its cap in one phase, and
     the mixture's part spread it to the other (the equilibrium-Theta hard
     cases at a fixed step diverged). Default: phase (eq 7 as it is).
@@ -114,6 +117,8 @@ Description
         frictionPressure    frictional; // default; or total
         frictionStress      phase;   // default; or mixture
         collisionalPressure phase;   // default; or mixture (pPrime)
+        alphaMixturePressure0 0.05;  // default; mixture's weight 0 below
+        alphaMixturePressure1 0.1;   // default; mixture's weight 1 above
         writeFields         off;     // default; on: pPrime.<phase> written
         dilatationDissipation on;    // default
         radialModel         MaAhmadi;
@@ -224,6 +229,11 @@ class multiSolidKineticTheoryModel
             //  mixture) instead of the phase's own (phase)
             bool mixtureCollisionalPressure_;
 
+            //- Total solids fractions where the mixture's collisional part
+            //  starts (weight 0) and takes over (weight 1)
+            scalar alphaMixturePressure0_;
+            scalar alphaMixturePressure1_;
+
             //- Read the two-word choice keyword (default off): whether it
             //  is on; a fatal error naming it for any other word
             static bool readChoice
@@ -235,7 +245,8 @@ class multiSolidKineticTheoryModel
             );
 
             //- Read frictionPressure (frictional or total), frictionStress
-            //  and collisionalPressure (phase or mixture)
+            //  and collisionalPressure (phase or mixture), and the mixture
+            //  weight's ramp (0 <= alphaMixturePressure0 < ...1 <= alphaMax)
             void readChoices(const dictionary& dict);
 
             //- Write pPrime.<phase> at write times (writeFields, default off)
@@ -280,7 +291,8 @@ class multiSolidKineticTheoryModel
 
             //- Weight of the mixture's collisional part in pPrime under
             //  collisionalPressure mixture: 0 below a solids fraction of
-            //  0.05, 1 above 0.1, linear between
+            //  alphaMixturePressure0, 1 above alphaMixturePressure1, linear
+            //  between
             tmp<volScalarField> mixtureWeight() const;
 
         // Kinetic theory model fields
