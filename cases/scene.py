@@ -176,6 +176,12 @@ class Scene:
     #: solids fractions where the mixture's collisional part of pPrime starts
     #: (weight 0) and takes over (weight 1), linear between; the phase's own
     #: in the dilute spray below
+    #: multi-solid library only: the granular temperature's pressure work
+    #: from each solid's own collisional pressure (eq 14, "phase") or from
+    #: its share of the mixture's where collisional_pressure's mixture part
+    #: applies ("mixture": the work agrees with the force; needs
+    #: collisional_pressure "mixture"; src/ multiSolidKineticTheory)
+    pressure_work: str = "phase"
     mixture_pressure_alpha0: float = 0.05
     mixture_pressure_alpha1: float = 0.1
     max_nut: float = 1000.0
@@ -714,7 +720,7 @@ def validate(scene: Scene) -> None:
                          " satisfy 0 <= mixture_pressure_alpha0 < mixture_pressure_alpha1 <="
                          f" alpha_max ({scene.alpha_max}), got {scene.mixture_pressure_alpha0}"
                          f" and {scene.mixture_pressure_alpha1}")
-    for key in ("friction_stress", "collisional_pressure"):
+    for key in ("friction_stress", "collisional_pressure", "pressure_work"):
         if getattr(scene, key) not in CLOSURE_SHARES:
             raise SceneError(f"parameter '{key}' must be one of {CLOSURE_SHARES},"
                              f" got {getattr(scene, key)!r}")
@@ -722,6 +728,9 @@ def validate(scene: Scene) -> None:
         if getattr(scene, key) != "phase" and scene.solver == "twoPhaseEulerFoam":
             raise SceneError(f"parameter '{key}' = 'mixture' needs solver"
                              " 'reactingMultiphaseEulerFoam' (the multi-solid library)")
+    if scene.pressure_work == "mixture" and scene.collisional_pressure != "mixture":
+        raise SceneError("parameter 'pressure_work' = 'mixture' needs collisional_pressure"
+                         " 'mixture' (the work of the force the phases feel)")
     if scene.friction_pressure == "total" and scene.solver == "twoPhaseEulerFoam" and (
             scene.frictional_stress_model != "muI" or scene.granular_pressure_model != "Lun"):
         raise SceneError("parameter 'friction_pressure' = 'total' needs, in twoPhaseEulerFoam,"

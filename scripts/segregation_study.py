@@ -160,6 +160,14 @@ VARIANTS: dict[str, tuple[dict, int | None]] = {
     # 1 at alphaMinFriction): the default ramp's Theta runs away at 1e-3 s
     "default closures, 5456 cells, mixture pressure from 0.15 to 0.25": (
         {"mixture_pressure_alpha0": 0.15, "mixture_pressure_alpha1": 0.25}, 5500),
+    # the granular temperature's pressure work from each solid's share of
+    # the mixture's collisional pressure (the default ramp's runaway gone)
+    "default closures, 5456 cells, mixture pressure work": ({"pressure_work": "mixture"}, 5500),
+    "default closures, 5456 cells, mixture pressure work, partial elimination": (
+        {"pressure_work": "mixture", "partial_elimination": True}, 5500),
+    # and at a quarter of the step (is the core converged in the step?)
+    "default closures, 5456 cells, mixture pressure work, partial elimination, maxCo 0.25": (
+        {"pressure_work": "mixture", "partial_elimination": True, "max_co": 0.25}, 5500),
     # on both cores: two ranks pay off best at this size (benchmarks.md)
     "default closures, 21824 cells": ({"n_procs": 2}, 22000),
     # one PIMPLE outer corrector instead of 3 (issue 25's outer-loop lever)

@@ -207,9 +207,19 @@ VARIANTS: dict[str, dict] = {
         **_FIXED_STUDY_STEP, "mixture_pressure_alpha0": 0.1, "mixture_pressure_alpha1": 0.2},
     "fixed dt 1e-3, mixture pressure from 0.15 to 0.25": {
         **_FIXED_STUDY_STEP, "mixture_pressure_alpha0": 0.15, "mixture_pressure_alpha1": 0.25},
+    # the granular temperature's pressure work from the phase's share of the
+    # mixture's collisional pressure, the work of the force it feels
+    "fixed dt 1e-3, mixture pressure work": {**_FIXED_STUDY_STEP, "pressure_work": "mixture"},
+    "maxCo 1, maxDeltaT 1e-2, mixture pressure work": {"max_delta_t": 0.01,
+                                                       "pressure_work": "mixture"},
+    "maxCo 1, maxDeltaT 1e-2, partial elimination, mixture pressure work": {
+        "max_delta_t": 0.01, "partial_elimination": True, "pressure_work": "mixture"},
     # and the default's step under that ramp, against it
     "maxCo 1, maxDeltaT 1e-2, mixture pressure from 0.15 to 0.25": {
         "max_delta_t": 0.01, "mixture_pressure_alpha0": 0.15, "mixture_pressure_alpha1": 0.25},
+    "maxCo 1, maxDeltaT 1e-2, partial elimination, mixture pressure from 0.15 to 0.25": {
+        "max_delta_t": 0.01, "partial_elimination": True, "mixture_pressure_alpha0": 0.15,
+        "mixture_pressure_alpha1": 0.25},
 }
 STUDY = "fixed dt 1e-3 (study)"
 #: the finest step on the scenes' mesh, while the reference is on a finer

@@ -118,10 +118,10 @@ MIXTURE_RAMP = (0.1, 0.3)
 
 @pytest.fixture(scope="module")
 def closure_case_pprime_mixture(tmp_path_factory):
-    """The same with the mixture's collisional part in pPrime (collisionalPressure mixture)."""
+    """The same with the mixture's collisional part in pPrime and in the pressure work."""
     return closure_run(tmp_path_factory.mktemp("closures_pp_mix"), "closures_pp_mix",
                        friction_angle=PHI, closure_diagnostics=True,
-                       collisional_pressure="mixture",
+                       collisional_pressure="mixture", pressure_work="mixture",
                        mixture_pressure_alpha0=MIXTURE_RAMP[0],
                        mixture_pressure_alpha1=MIXTURE_RAMP[1])
 
@@ -311,6 +311,26 @@ def test_phase_pressure_derivative(closure_case_pprime, closure_case_pprime_mixt
         assert worst < 1e-6, f"{name}: mixture pPrime off by {worst:.2e} of its largest"
     packed = w == 1
     _close(mix_c[0][packed], mix_c[1][packed], "mixture pPrime where packed")
+
+
+def test_pressure_work(closure_case_pprime, closure_case_pprime_mixture):
+    """The granular temperature's pressure work acts with eq 7's own P_s
+    (pressureWork phase); under pressureWork mixture with the phase's share
+    of the mixture's collisional pressure, w phi_s sum_n P_n + (1 - w) P_s,
+    w the mixture weight of pPrime."""
+    solids, field = closure_case_pprime
+    _, field_mix = closure_case_pprime_mixture
+    g0 = _g0(solids)
+    own = [ref.collisional_pressure(solids, s, g0) for s in range(2)]
+    alphas = ref.total_solids(solids)
+    lo, hi = MIXTURE_RAMP
+    w = np.clip((alphas - lo) / (hi - lo), 0.0, 1.0)
+    for k, name in enumerate(("small", "large")):
+        _close(field(f"pressureWork.{name}"), own[k], f"pressure work of {name}, phase")
+        share = w * solids[k].alpha / alphas * (own[0] + own[1]) + (1 - w) * own[k]
+        _close(field_mix(f"pressureWork.{name}"), share, f"pressure work of {name}, mixture")
+        # the fines' share differs from their own P_s (the test can fail)
+        assert np.max(np.abs(share - own[k]) / own[k]) > 0.1
 
 
 def test_solid_solid_exchange(closure_case):

@@ -44,6 +44,7 @@ def test_generated_dictionaries_carry_the_table_values(name, tmp_path):
             assert coeffs["collisionalPressure"] == scene.collisional_pressure
             assert coeffs["alphaMixturePressure0"] == pytest.approx(scene.mixture_pressure_alpha0)
             assert coeffs["alphaMixturePressure1"] == pytest.approx(scene.mixture_pressure_alpha1)
+            assert coeffs["pressureWork"] == scene.pressure_work
         wall = FoamFile(case / "0.orig" / f"U.{p.name}")["boundaryField"]["wall"]
         assert wall["omega"] == pytest.approx(scene.omega)
     control = FoamFile(case / "system" / "controlDict")

@@ -105,6 +105,7 @@ Foam::RASModels::multiSolidKineticTheoryModel::multiSolidKineticTheoryModel
     totalFrictionPressure_(false),
     mixtureFrictionStress_(false),
     mixtureCollisionalPressure_(false),
+    mixturePressureWork_(false),
     alphaMixturePressure0_(0.05),
     alphaMixturePressure1_(0.1),
     writeFields_(coeffDict_.lookupOrDefault<Switch>("writeFields", false)),
@@ -283,6 +284,7 @@ void Foam::RASModels::multiSolidKineticTheoryModel::checkConsistent
          || other.totalFrictionPressure_ != totalFrictionPressure_
          || other.mixtureFrictionStress_ != mixtureFrictionStress_
          || other.mixtureCollisionalPressure_ != mixtureCollisionalPressure_
+         || other.mixturePressureWork_ != mixturePressureWork_
          || other.alphaMixturePressure0_ != alphaMixturePressure0_
          || other.alphaMixturePressure1_ != alphaMixturePressure1_
         )
@@ -292,7 +294,7 @@ void Foam::RASModels::multiSolidKineticTheoryModel::checkConsistent
                 << other.phase_.name() << " must share continuousPhase, "
                 << "alphaMax, alphaMinFriction, radialModel, "
                 << "frictionalStressModel, frictionPressure, "
-                << "frictionStress, collisionalPressure and "
+                << "frictionStress, collisionalPressure, pressureWork and "
                 << "alphaMixturePressure0/1: they are one mixture"
                 << exit(FatalError);
         }
@@ -449,6 +451,16 @@ void Foam::RASModels::multiSolidKineticTheoryModel::readChoices
         readChoice(dict, "frictionStress", "phase", "mixture");
     mixtureCollisionalPressure_ =
         readChoice(dict, "collisionalPressure", "phase", "mixture");
+    mixturePressureWork_ =
+        readChoice(dict, "pressureWork", "phase", "mixture");
+    if (mixturePressureWork_ && !mixtureCollisionalPressure_)
+    {
+        FatalIOErrorInFunction(dict)
+            << "pressureWork mixture needs collisionalPressure mixture: "
+            << "the work of the mixture's pressure where the force is "
+            << "the phase's own would not agree with it"
+            << exit(FatalIOError);
+    }
 
     alphaMixturePressure0_ =
         dict.lookupOrDefault<scalar>("alphaMixturePressure0", 0.05);
@@ -1021,6 +1033,30 @@ void Foam::RASModels::multiSolidKineticTheoryModel::correct()
     // Collisional pressure coefficient P_s/Theta_s, eq 7
     const volScalarField PsCoeff(granularPressureCoeff(solids));
 
+    // The pressure work's coefficient of Theta_s and the other solids'
+    // explicit part: eq 14's P_s, or under pressureWork mixture the
+    // phase's share of the mixture's, w phi_s sum_n P_n + (1 - w) P_s
+    volScalarField workCoeff("workCoeff", PsCoeff);
+    volScalarField workOthers("workOthers", 0*PsCoeff*Theta_);
+    if (mixturePressureWork_)
+    {
+        const volScalarField w(mixtureWeight());
+        const volScalarField phi
+        (
+            alpha/max(alphas(), residualAlpha_)
+        );
+        workCoeff = (w*phi + 1 - w)*PsCoeff;
+        forAll(solids, n)
+        {
+            if (&solids[n] != this)
+            {
+                workOthers +=
+                    w*phi*solids[n].granularPressureCoeff(solids)
+                   *solids[n].Theta_;
+            }
+        }
+    }
+
     if (!equilibrium_)
     {
         // Particle viscosity (Gidaspow)
@@ -1084,7 +1120,8 @@ void Foam::RASModels::multiSolidKineticTheoryModel::correct()
             )
           - fvm::laplacian(kappa_, Theta_, "laplacian(kappa,Theta)")
          ==
-          - fvm::SuSp((PsCoeff*I) && gradU, Theta_)
+          - fvm::SuSp((workCoeff*I) && gradU, Theta_)
+          - workOthers*tr(gradU)
           + (tau && gradU)
           + fvm::Sp(-gammaCoeff, Theta_)
           + fvm::SuSp(dilatationCoeff, Theta_)
@@ -1097,6 +1134,16 @@ void Foam::RASModels::multiSolidKineticTheoryModel::correct()
         fvOptions.constrain(ThetaEqn);
         ThetaEqn.solve();
         fvOptions.correct(Theta_);
+
+        if (writeFields_ && phase_.mesh().time().writeTime())
+        {
+            volScalarField out
+            (
+                IOobject::groupName("pressureWork", phase_.name()),
+                workCoeff*Theta_ + workOthers
+            );
+            out.write();
+        }
     }
     else
     {

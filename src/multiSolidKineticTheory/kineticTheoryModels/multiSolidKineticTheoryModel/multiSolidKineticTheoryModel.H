@@ -105,6 +105,18 @@ Description
     an algebraic (equilibrium) Theta can reach its cap in one phase, and
     the mixture's part spread it to the other (the equilibrium-Theta hard
     cases at a fixed step diverged). Default: phase (eq 7 as it is).
+    pressureWork mixture (needs collisionalPressure mixture) makes the
+    granular temperature equation's pressure work agree with that force:
+    phase s's compression work is that of its share of the mixture's
+    collisional pressure where the mixture's part applies,
+        -[w phi_s sum_n P_n + (1 - w) P_s] div(U_s),
+    instead of eq 14's -P_s div(U_s). Why: under collisionalPressure
+    mixture the fines' momentum no longer feels eq 7's cross term, yet
+    their granular temperature still gained its work, (d_ns/d_s)^3 times
+    the large grains': a compression that the force does not resist heats
+    the fines without bound (the size scene's Theta ran away at the study's
+    fixed 1e-3 s step; docs/speed_error.md). The part of the other solids'
+    pressure is explicit. Default: phase (eq 14 as it is).
 
     Coefficients (kineticTheoryCoeffs / multiSolidKineticTheoryCoeffs):
         continuousPhase     air;     // required
@@ -117,9 +129,11 @@ Description
         frictionPressure    frictional; // default; or total
         frictionStress      phase;   // default; or mixture
         collisionalPressure phase;   // default; or mixture (pPrime)
+        pressureWork        phase;   // default; or mixture (Theta eqn)
         alphaMixturePressure0 0.05;  // default; mixture's weight 0 below
         alphaMixturePressure1 0.1;   // default; mixture's weight 1 above
-        writeFields         off;     // default; on: pPrime.<phase> written
+        writeFields         off;     // default; on: pPrime.<phase>,
+                                     // pressureWork.<phase> written
         dilatationDissipation on;    // default
         radialModel         MaAhmadi;
         frictionalStressModel JohnsonJacksonSchaeffer;
@@ -229,6 +243,11 @@ class multiSolidKineticTheoryModel
             //  mixture) instead of the phase's own (phase)
             bool mixtureCollisionalPressure_;
 
+            //- The granular temperature's pressure work from the phase's
+            //  share of the mixture's collisional pressure (pressureWork
+            //  mixture) instead of its own (phase)
+            bool mixturePressureWork_;
+
             //- Total solids fractions where the mixture's collisional part
             //  starts (weight 0) and takes over (weight 1)
             scalar alphaMixturePressure0_;
@@ -245,11 +264,13 @@ class multiSolidKineticTheoryModel
             );
 
             //- Read frictionPressure (frictional or total), frictionStress
-            //  and collisionalPressure (phase or mixture), and the mixture
+            //  collisionalPressure and pressureWork (phase or mixture), and
+            //  the mixture
             //  weight's ramp (0 <= alphaMixturePressure0 < ...1 <= alphaMax)
             void readChoices(const dictionary& dict);
 
-            //- Write pPrime.<phase> at write times (writeFields, default off)
+            //- Write pPrime.<phase> and pressureWork.<phase> at write times
+            //  (writeFields, default off)
             Switch writeFields_;
 
         // Caches of the pressure derivatives and the contact pressure
