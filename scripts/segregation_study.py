@@ -276,6 +276,13 @@ STUDY = Study({name: overrides for name, (overrides, _) in VARIANTS.items()})
 #: replaced it); the variants called "default closures" are the scene
 #: table's closures under it
 CONTACT = {"segregation_pressure_gradient": "contact", "segregation_gate": "none"}
+#: the granular temperature's pressure work and the drag's coupling of
+#: every variant that names none: eq 14's own work and the drag lagged
+#: between outer correctors, as before the scene table took the mixture's
+#: work and partial elimination, so that the variants made then stay as
+#: they were; the variants called "default closures" are the scene table's
+#: closures under it unless they name the work
+EQ14_WORK = {"pressure_work": "phase", "partial_elimination": False}
 
 
 def variant_scene(name: str, cells: int, revolutions: float):
@@ -284,7 +291,7 @@ def variant_scene(name: str, cells: int, revolutions: float):
     base = SCENE_OF.get(name, SCENE)
     scene = load_scene(base, cells=own_cells or cells, stop_when_steady=False,
                        **({"write_interval": 1.0} if base == SCENE else {}),
-                       **{**CONTACT, **overrides})
+                       **{**CONTACT, **EQ14_WORK, **overrides})
     return dataclasses.replace(scene, end_time=revolutions * scene.period)
 
 

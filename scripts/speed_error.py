@@ -240,8 +240,11 @@ DEFAULTS: dict[str, dict] = {
     # the scene table's size scene (the segregation closures, the 1e-2 s
     # cap) with every outer corrector's p_rgh solved to the end, as when
     # issue 25's levers were measured on it; its core builds over a
-    # revolution, so give it a horizon of one (--horizon 30 --window-start 20)
-    "segregation": {"relaxed_outer_pressure": False},
+    # revolution, so give it a horizon of one (--horizon 30 --window-start 20);
+    # with eq 14's own pressure work and the drag lagged between outer
+    # correctors, the scene table's until the runaway's cause was found
+    "segregation": {"relaxed_outer_pressure": False, "pressure_work": "phase",
+                    "partial_elimination": False},
 }
 #: where each defaults' cases and table go unless told
 OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),
