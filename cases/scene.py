@@ -179,8 +179,9 @@ class Scene:
     #: multi-solid library only: the granular temperature's pressure work
     #: from each solid's own collisional pressure (eq 14, "phase") or from
     #: its share of the mixture's where collisional_pressure's mixture part
-    #: applies ("mixture": the work agrees with the force; needs
-    #: collisional_pressure "mixture"; src/ multiSolidKineticTheory)
+    #: applies ("mixture": the work agrees with the force; under
+    #: collisional_pressure "phase" the same as "phase"; src/
+    #: multiSolidKineticTheory)
     pressure_work: str = "phase"
     mixture_pressure_alpha0: float = 0.05
     mixture_pressure_alpha1: float = 0.1
@@ -728,9 +729,6 @@ def validate(scene: Scene) -> None:
         if getattr(scene, key) != "phase" and scene.solver == "twoPhaseEulerFoam":
             raise SceneError(f"parameter '{key}' = 'mixture' needs solver"
                              " 'reactingMultiphaseEulerFoam' (the multi-solid library)")
-    if scene.pressure_work == "mixture" and scene.collisional_pressure != "mixture":
-        raise SceneError("parameter 'pressure_work' = 'mixture' needs collisional_pressure"
-                         " 'mixture' (the work of the force the phases feel)")
     if scene.friction_pressure == "total" and scene.solver == "twoPhaseEulerFoam" and (
             scene.frictional_stress_model != "muI" or scene.granular_pressure_model != "Lun"):
         raise SceneError("parameter 'friction_pressure' = 'total' needs, in twoPhaseEulerFoam,"

@@ -46,7 +46,6 @@ def test_every_scene_of_the_table_is_valid():
     ({"collisional_pressure": "kinetic"}, "'collisional_pressure'"),
     ({"mixture_pressure_alpha0": 0.1}, "'mixture_pressure_alpha0'"),
     ({"pressure_work": "own"}, "'pressure_work'"),
-    ({"pressure_work": "mixture", "collisional_pressure": "phase"}, "'pressure_work'"),
     ({"mixture_pressure_alpha1": 0.7}, "'mixture_pressure_alpha1'"),
     ({"segregation_pressure_gradient": "wieght"}, "'segregation_pressure_gradient'"),
     ({"segregation_gate": "dilute"}, "'segregation_gate'"),

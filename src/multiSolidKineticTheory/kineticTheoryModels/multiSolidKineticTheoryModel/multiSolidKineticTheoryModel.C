@@ -453,14 +453,6 @@ void Foam::RASModels::multiSolidKineticTheoryModel::readChoices
         readChoice(dict, "collisionalPressure", "phase", "mixture");
     mixturePressureWork_ =
         readChoice(dict, "pressureWork", "phase", "mixture");
-    if (mixturePressureWork_ && !mixtureCollisionalPressure_)
-    {
-        FatalIOErrorInFunction(dict)
-            << "pressureWork mixture needs collisionalPressure mixture: "
-            << "the work of the mixture's pressure where the force is "
-            << "the phase's own would not agree with it"
-            << exit(FatalIOError);
-    }
 
     alphaMixturePressure0_ =
         dict.lookupOrDefault<scalar>("alphaMixturePressure0", 0.05);
@@ -1038,7 +1030,9 @@ void Foam::RASModels::multiSolidKineticTheoryModel::correct()
     // phase's share of the mixture's, w phi_s sum_n P_n + (1 - w) P_s
     volScalarField workCoeff("workCoeff", PsCoeff);
     volScalarField workOthers("workOthers", 0*PsCoeff*Theta_);
-    if (mixturePressureWork_)
+    // (under collisionalPressure phase the force is the phase's own, and
+    // so is its work)
+    if (mixturePressureWork_ && mixtureCollisionalPressure_)
     {
         const volScalarField w(mixtureWeight());
         const volScalarField phi

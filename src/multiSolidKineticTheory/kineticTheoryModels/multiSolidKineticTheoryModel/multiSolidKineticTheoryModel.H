@@ -105,8 +105,9 @@ Description
     an algebraic (equilibrium) Theta can reach its cap in one phase, and
     the mixture's part spread it to the other (the equilibrium-Theta hard
     cases at a fixed step diverged). Default: phase (eq 7 as it is).
-    pressureWork mixture (needs collisionalPressure mixture) makes the
-    granular temperature equation's pressure work agree with that force:
+    pressureWork mixture makes the granular temperature equation's
+    pressure work agree with that force (under collisionalPressure phase
+    the force, and so the work, is the phase's own):
     phase s's compression work is that of its share of the mixture's
     collisional pressure where the mixture's part applies,
         -[w phi_s sum_n P_n + (1 - w) P_s] div(U_s),
