@@ -214,6 +214,12 @@ VARIANTS: dict[str, dict] = {
                                                        "pressure_work": "mixture"},
     "maxCo 1, maxDeltaT 1e-2, partial elimination, mixture pressure work": {
         "max_delta_t": 0.01, "partial_elimination": True, "pressure_work": "mixture"},
+    # larger steps, once the drag's lag is gone
+    "maxCo 1, maxDeltaT 2e-2, partial elimination, mixture pressure work": {
+        "max_delta_t": 0.02, "partial_elimination": True, "pressure_work": "mixture"},
+    "maxCo 2, maxDeltaT 2e-2, partial elimination, mixture pressure work": {
+        "max_co": 2.0, "max_delta_t": 0.02, "partial_elimination": True,
+        "pressure_work": "mixture"},
     # and the default's step under that ramp, against it
     "maxCo 1, maxDeltaT 1e-2, mixture pressure from 0.15 to 0.25": {
         "max_delta_t": 0.01, "mixture_pressure_alpha0": 0.15, "mixture_pressure_alpha1": 0.25},
@@ -245,12 +251,18 @@ DEFAULTS: dict[str, dict] = {
     # correctors, the scene table's until the runaway's cause was found
     "segregation": {"relaxed_outer_pressure": False, "pressure_work": "phase",
                     "partial_elimination": False},
+    # the scene table's size scene since the runaway's cause was found: the
+    # mixture's pressure work, partial elimination, the relaxed outer
+    # pressure (--horizon 30 --window-start 20)
+    "work": {"relaxed_outer_pressure": True, "pressure_work": "mixture",
+             "partial_elimination": True},
 }
 #: where each defaults' cases and table go unless told
 OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),
            "cell-centred-schaeffer": (Path("run/speed_error"), Path("docs/results/speed_error_cell_centred_schaeffer.csv")),
            "segregation": (Path("run/speed_error_segregation"),
-                           Path("docs/results/speed_error_segregation.csv"))}
+                           Path("docs/results/speed_error_segregation.csv")),
+           "work": (Path("run/speed_error_work"), Path("docs/results/speed_error_work.csv"))}
 
 
 def variant_scene(name: str, horizon: float, write_interval: float,
