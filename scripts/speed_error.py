@@ -122,6 +122,7 @@ VARIANTS: dict[str, dict] = {
     # the bidisperse scenes' step cap, chosen from this table
     "maxCo 1, maxDeltaT 1e-2": {"max_delta_t": 1e-2},
     "maxCo 2, maxDeltaT 2e-2": {"max_co": 2.0, "max_delta_t": 2e-2},
+    "maxCo 1, maxDeltaT 2e-2": {"max_delta_t": 2e-2},
     "1400 cells": {"cells": 1400},
     "1400 cells, maxCo 2, maxDeltaT 2e-2": {"cells": 1400, "max_co": 2.0, "max_delta_t": 2e-2},
     # the cheap settings together: the candidates for a faster default
@@ -214,6 +215,11 @@ VARIANTS: dict[str, dict] = {
                                                        "pressure_work": "mixture"},
     "maxCo 1, maxDeltaT 1e-2, partial elimination, mixture pressure work": {
         "max_delta_t": 0.01, "partial_elimination": True, "pressure_work": "mixture"},
+    # the study's fixed step under the "work" defaults without partial
+    # elimination: with it a fixed step from rest diverges in its first
+    # steps (1e-3 s on 5456 cells), where the adaptive step starts small
+    "fixed dt 1e-3, no partial elimination": {**_FIXED_STUDY_STEP,
+                                              "partial_elimination": False},
     # larger steps, once the drag's lag is gone
     "maxCo 1, maxDeltaT 2e-2, partial elimination, mixture pressure work": {
         "max_delta_t": 0.02, "partial_elimination": True, "pressure_work": "mixture"},
@@ -236,27 +242,30 @@ SAME_MESH_REFERENCE: str | None = "maxCo 0.1"
 #: Schaeffer 40 deg from 0.35 on pf, a first step of 1e-3 s), under which
 #: docs/results/speed_error_cell_centred_schaeffer.csv was measured; pinned, so that a
 #: rerun or a new variant stays comparable with it.
+#: eq 14's own pressure work and the drag lagged between outer correctors:
+#: the scene table's until the runaway's cause was found (2026-12-24), so
+#: that the tables made before stay comparable
+_BEFORE_WORK = {"pressure_work": "phase", "partial_elimination": False}
 DEFAULTS: dict[str, dict] = {
     # the table's defaults when this study started (2026-12-15), with the
     # step they had then: the bidisperse scenes' cap went to 1e-2 s on the
     # study's own evidence, and the variants measured before stay comparable
-    "current": {"max_delta_t": 5e-3, "relaxed_outer_pressure": False},
+    "current": {"max_delta_t": 5e-3, "relaxed_outer_pressure": False, **_BEFORE_WORK},
     "cell-centred-schaeffer": {**CELL_CENTRED_SCHAEFFER_DEFAULTS, "delta_t": 1e-3,
-                               "relaxed_outer_pressure": False},
+                               "relaxed_outer_pressure": False, **_BEFORE_WORK},
     # the scene table's size scene (the segregation closures, the 1e-2 s
     # cap) with every outer corrector's p_rgh solved to the end, as when
     # issue 25's levers were measured on it; its core builds over a
     # revolution, so give it a horizon of one (--horizon 30 --window-start 20);
-    # with eq 14's own pressure work and the drag lagged between outer
-    # correctors, the scene table's until the runaway's cause was found
-    "segregation": {"relaxed_outer_pressure": False, "pressure_work": "phase",
-                    "partial_elimination": False},
+    # before the mixture's pressure work
+    "segregation": {"relaxed_outer_pressure": False, **_BEFORE_WORK},
     # the scene table's size scene since the runaway's cause was found: the
     # mixture's pressure work, partial elimination, the relaxed outer
     # pressure (--horizon 30 --window-start 20)
     "work": {"relaxed_outer_pressure": True, "pressure_work": "mixture",
              "partial_elimination": True},
 }
+
 #: where each defaults' cases and table go unless told
 OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),
            "cell-centred-schaeffer": (Path("run/speed_error"), Path("docs/results/speed_error_cell_centred_schaeffer.csv")),

@@ -145,8 +145,12 @@ def test_variants_change_the_named_defaults_only():
 
     now = speed_error.variant_scene("maxCo 1, maxDeltaT 5e-3", 10.0, 0.25)
     assert now == load_scene("size", end_time=10.0, write_interval=0.25, stop_when_steady=False,
-                             max_delta_t=5e-3, relaxed_outer_pressure=False)
-    assert load_scene("size").relaxed_outer_pressure      # pinned against a later default
+                             max_delta_t=5e-3, relaxed_outer_pressure=False,
+                             pressure_work="phase", partial_elimination=False)
+    # pinned against later defaults
+    table = load_scene("size")
+    assert table.relaxed_outer_pressure and table.partial_elimination
+    assert table.pressure_work == "mixture"
     old = speed_error.variant_scene("maxCo 0.5", 10.0, 0.25, "cell-centred-schaeffer")
     assert (old.face_momentum, old.friction_angle, old.delta_t, old.max_co) == (False, 40.0, 1e-3, 0.5)
     assert old.frictional_stress_model == "JohnsonJacksonSchaeffer"
