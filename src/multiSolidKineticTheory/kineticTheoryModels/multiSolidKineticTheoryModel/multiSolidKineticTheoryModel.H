@@ -266,8 +266,8 @@ class multiSolidKineticTheoryModel
 
             //- Read frictionPressure (frictional or total), frictionStress
             //  collisionalPressure and pressureWork (phase or mixture), and
-            //  the mixture
-            //  weight's ramp (0 <= alphaMixturePressure0 < ...1 <= alphaMax)
+            //  the mixture weight's ramp (0 <= alphaMixturePressure0 <
+            //  alphaMixturePressure1 <= alphaMax)
             void readChoices(const dictionary& dict);
 
             //- Write pPrime.<phase> and pressureWork.<phase> at write times
