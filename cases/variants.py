@@ -35,6 +35,11 @@ SCHAEFFER_PF_DEFAULTS = {"frictional_stress_model": "JohnsonJacksonSchaeffer",
 CELL_CENTRED_SCHAEFFER_DEFAULTS = {**SCHAEFFER_PF_DEFAULTS, "face_momentum": False,
                                    "friction_angle": 40.0, "alpha_min_friction": 0.35}
 
+#: The bidisperse scenes' granular-temperature pressure work and drag
+#: coupling until 2026-12-24: eq 14's own work, the drag lagged between outer
+#: correctors. The studies measured under them pin them.
+BEFORE_PRESSURE_WORK = {"pressure_work": "phase", "partial_elimination": False}
+
 
 def select(only: list[str] | None, known: Iterable[str], what: str = "variant",
            option: str = "--only") -> list[str]:

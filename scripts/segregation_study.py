@@ -58,6 +58,7 @@ from cases.restart import restore_or_start_over
 from cases.run import run_case, written_times
 from cases.scene import RESUMABLE, dem_references, judged_as, load_scene
 from cases.study import Study, add_arguments
+from cases.variants import BEFORE_PRESSURE_WORK
 from postprocess.io import CaseError, DrumCase, run_status, series_gaps
 from postprocess.tables import markdown_table, read_table
 
@@ -276,13 +277,10 @@ STUDY = Study({name: overrides for name, (overrides, _) in VARIANTS.items()})
 #: replaced it); the variants called "default closures" are the scene
 #: table's closures under it
 CONTACT = {"segregation_pressure_gradient": "contact", "segregation_gate": "none"}
-#: the granular temperature's pressure work and the drag's coupling of
-#: every variant that names none: eq 14's own work and the drag lagged
-#: between outer correctors, as before the scene table took the mixture's
-#: work and partial elimination, so that the variants made then stay as
-#: they were; the variants called "default closures" are the scene table's
-#: closures under it unless they name the work
-EQ14_WORK = {"pressure_work": "phase", "partial_elimination": False}
+#: every variant that names no pressure work or drag coupling takes the
+#: former ones (cases.variants.BEFORE_PRESSURE_WORK), so that the variants
+#: made then stay as they were; the variants called "default closures" are
+#: the scene table's closures under them unless they name the work
 
 
 def variant_scene(name: str, cells: int, revolutions: float):
@@ -291,7 +289,7 @@ def variant_scene(name: str, cells: int, revolutions: float):
     base = SCENE_OF.get(name, SCENE)
     scene = load_scene(base, cells=own_cells or cells, stop_when_steady=False,
                        **({"write_interval": 1.0} if base == SCENE else {}),
-                       **{**CONTACT, **EQ14_WORK, **overrides})
+                       **{**CONTACT, **BEFORE_PRESSURE_WORK, **overrides})
     return dataclasses.replace(scene, end_time=revolutions * scene.period)
 
 

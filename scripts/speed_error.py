@@ -82,7 +82,8 @@ from cases.restart import RestartError, carry_over, restore_or_start_over
 from cases.run import reached_end
 from cases.scene import load_scene
 from cases.study import Study
-from cases.variants import CELL_CENTRED_SCHAEFFER_DEFAULTS, SCHAEFFER_PF_DEFAULTS, prepare_case
+from cases.variants import (BEFORE_PRESSURE_WORK, CELL_CENTRED_SCHAEFFER_DEFAULTS,
+                            SCHAEFFER_PF_DEFAULTS, prepare_case)
 from postprocess.io import RUN_STATUS, run_status
 from postprocess.tables import write_table
 import speed_table
@@ -242,23 +243,19 @@ SAME_MESH_REFERENCE: str | None = "maxCo 0.1"
 #: Schaeffer 40 deg from 0.35 on pf, a first step of 1e-3 s), under which
 #: docs/results/speed_error_cell_centred_schaeffer.csv was measured; pinned, so that a
 #: rerun or a new variant stays comparable with it.
-#: eq 14's own pressure work and the drag lagged between outer correctors:
-#: the scene table's until the runaway's cause was found (2026-12-24), so
-#: that the tables made before stay comparable
-_BEFORE_WORK = {"pressure_work": "phase", "partial_elimination": False}
 DEFAULTS: dict[str, dict] = {
     # the table's defaults when this study started (2026-12-15), with the
     # step they had then: the bidisperse scenes' cap went to 1e-2 s on the
     # study's own evidence, and the variants measured before stay comparable
-    "current": {"max_delta_t": 5e-3, "relaxed_outer_pressure": False, **_BEFORE_WORK},
+    "current": {"max_delta_t": 5e-3, "relaxed_outer_pressure": False, **BEFORE_PRESSURE_WORK},
     "cell-centred-schaeffer": {**CELL_CENTRED_SCHAEFFER_DEFAULTS, "delta_t": 1e-3,
-                               "relaxed_outer_pressure": False, **_BEFORE_WORK},
+                               "relaxed_outer_pressure": False, **BEFORE_PRESSURE_WORK},
     # the scene table's size scene (the segregation closures, the 1e-2 s
     # cap) with every outer corrector's p_rgh solved to the end, as when
     # issue 25's levers were measured on it; its core builds over a
     # revolution, so give it a horizon of one (--horizon 30 --window-start 20);
     # before the mixture's pressure work
-    "segregation": {"relaxed_outer_pressure": False, **_BEFORE_WORK},
+    "segregation": {"relaxed_outer_pressure": False, **BEFORE_PRESSURE_WORK},
     # the scene table's size scene since the runaway's cause was found: the
     # mixture's pressure work, partial elimination, the relaxed outer
     # pressure (--horizon 30 --window-start 20)
