@@ -227,6 +227,16 @@ VARIANTS: dict[str, dict] = {
     "maxCo 2, maxDeltaT 2e-2, partial elimination, mixture pressure work": {
         "max_co": 2.0, "max_delta_t": 0.02, "partial_elimination": True,
         "pressure_work": "mixture"},
+    # the new default's levers over a revolution (--defaults work, whose cap
+    # is the scene table's 1e-2 s): besides "maxCo 2, maxDeltaT 2e-2", "2
+    # outer correctors" (partial elimination removes the drag's lag between
+    # them) and "maxDeltaT 1e-2, 2 ranks" (the default on both cores)
+    "maxCo 1.5, maxDeltaT 2e-2": {"max_co": 1.5, "max_delta_t": 2e-2},
+    "maxCo 2, maxDeltaT 2e-2, 2 ranks": {"max_co": 2.0, "max_delta_t": 2e-2, "n_procs": 2},
+    "maxCo 2, maxDeltaT 2e-2, 1 alpha sub-cycle": {"max_co": 2.0, "max_delta_t": 2e-2,
+                                                   "n_alpha_subcycles": 1},
+    "maxCo 2, maxDeltaT 2e-2, 1 alpha sub-cycle, 2 ranks": {
+        "max_co": 2.0, "max_delta_t": 2e-2, "n_alpha_subcycles": 1, "n_procs": 2},
     # and the default's step under that ramp, against it
     "maxCo 1, maxDeltaT 1e-2, mixture pressure from 0.15 to 0.25": {
         "max_delta_t": 0.01, "mixture_pressure_alpha0": 0.15, "mixture_pressure_alpha1": 0.25},
