@@ -431,7 +431,7 @@ def run_dem(case: Path, resume: bool = True, end_time: float | None = None,
     extended by resuming it with a later one.
     """
     from cases.casefiles import read_scene
-    from cases.runstate import RunError, RunStatus, carried_boots
+    from cases.runstate import RunError, RunStatus
     from postprocess.io import live_driver_pid
 
     case = Path(case).resolve()
@@ -473,14 +473,9 @@ def run_dem(case: Path, resume: bool = True, end_time: float | None = None,
     resumed = bool(restarts) and resume
     status = RunStatus(solver="lammps", start_time=steps.rotation_time(start_step),
                        sim_time=steps.rotation_time(start_step), end_time=target,
-                       period=scene.period, pid=os.getpid(),
-                       wall_seconds_total=float(previous.get("wall_seconds_total", 0.0))
-                       if resumed else 0.0,
-                       sim_seconds_total=float(previous.get("sim_seconds_total", 0.0))
-                       if resumed else 0.0,
-                       steps_total=int(previous.get("steps_total", 0)) if resumed else 0)
+                       period=scene.period, pid=os.getpid())
     if resumed:
-        status.boots = carried_boots(previous, status.boot_id)
+        status.carry(previous)
     status_path.write_text(json.dumps(asdict(status), indent=2) + "\n")
     log_path = case / "log.lmp"
     mode = "a" if resumed and log_path.exists() else "w"

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Callable
 from foamlib import FoamFile
 
 # the run record, shared with cases.dem; re-exported (callers import RunError from here)
-from cases.runstate import RunError, RunStatus, carried_boots, format_seconds
+from cases.runstate import RunError, RunStatus, format_seconds
 from postprocess.io import live_driver_pid, run_status, time_folder, time_folders
 from postprocess.logscan import SOLVING, TIME, out_of_bounds, parse_bounds
 
@@ -450,17 +450,9 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
     status = RunStatus(solver=solver, start_time=latest if resume_from else 0.0,
                        sim_time=latest if resume_from else 0.0, end_time=target,
                        period=scene.period, pid=os.getpid(),
-                       slurm_job=os.environ.get("SLURM_JOB_ID", ""),
-                       wall_seconds_total=float(previous.get("wall_seconds_total", 0.0))
-                       if resume_from else 0.0,
-                       sim_seconds_total=float(previous.get("sim_seconds_total", 0.0))
-                       if resume_from else 0.0,
-                       peak_memory_mb=float(previous.get("peak_memory_mb", math.nan))
-                       if resume_from else math.nan,
-                       steps_total=int(previous.get("steps_total", previous.get("steps", 0)))
-                       if resume_from else 0)
+                       slurm_job=os.environ.get("SLURM_JOB_ID", ""))
     if resume_from:
-        status.boots = carried_boots(previous, status.boot_id)
+        status.carry(previous)
     log_path = case / f"log.{solver}"
     status_path.write_text(json.dumps(asdict(status), indent=2) + "\n")   # "running"
     prep, cmd = _commands(case, solver, scene.n_procs)

@@ -63,6 +63,26 @@ class RunStatus:
     def revolutions(self) -> float:
         return self.sim_time / self.period if self.period else math.nan
 
+    def carry(self, previous: dict) -> "RunStatus":
+        """Take a resumed run's totals over from its ``previous`` record; returns itself.
+
+        The wall and simulated seconds, the steps, the peak memory and the
+        boots of all earlier invocations (:func:`carried_boots`).
+
+        Examples
+        --------
+        >>> s = RunStatus(boot_id="b").carry({"wall_seconds_total": 2.0, "steps": 3,
+        ...                                   "boot_id": "a"})
+        >>> s.wall_seconds_total, s.steps_total, s.boots
+        (2.0, 3, ['a', 'b'])
+        """
+        self.wall_seconds_total = float(previous.get("wall_seconds_total", 0.0))
+        self.sim_seconds_total = float(previous.get("sim_seconds_total", 0.0))
+        self.peak_memory_mb = float(previous.get("peak_memory_mb", math.nan))
+        self.steps_total = int(previous.get("steps_total", previous.get("steps", 0)))
+        self.boots = carried_boots(previous, self.boot_id)
+        return self
+
 
 def carried_boots(previous: dict, boot_id: str) -> list[str]:
     """The boots of a resumed run's invocations: ``previous`` record's, then ``boot_id`` if new.
