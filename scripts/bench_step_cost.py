@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""The CPU cost of finished runs' steps, measured back to back, and what it makes a revolution.
+
+Wall seconds a revolution from runs made at different times do not compare
+well: this machine's speed varies from boot to boot, and with what runs on
+its other core. This script takes finished run cases (one rank each) and, for
+each in turn, runs its own set-up for ``--steps`` steps from its newest whole
+written time in a scratch copy (the case is not touched;
+``profile_step.scratch_case``). The cases take turns, ``--rounds`` times,
+so that a drift of the machine's speed falls on all of them alike. A step's
+CPU time comes from the solver's ``ExecutionTime`` (its CPU seconds since
+start): from the first step's to the last's, so the start-up is left out.
+
+Each case's row multiplies the median CPU time of a step by the steps of a
+revolution of its own run (its run record: steps over simulated time,
+times the period), which gives the CPU seconds a revolution of every case
+under the same conditions. The steps at the horizon cost what a rolling
+bed's do; the spin-up's smaller steps are counted in the steps a
+revolution, at the rolling bed's cost.
+
+Usage::
+
+    python scripts/bench_step_cost.py CASE [CASE ...] [--steps 100] [--rounds 2]
+        [-o docs/results/step_cost.csv]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from postprocess.io import run_status
+from postprocess.tables import markdown_table, require_positive, write_table
+from profile_step import scratch_case
+
+OUTPUT = Path("docs/results/step_cost.csv")
+_EXECUTION = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s", re.M)
+
+
+class StepCostError(RuntimeError):
+    """A case that cannot be measured (not run, decomposed, or its solver failed)."""
+
+
+def steps_per_revolution(case: Path) -> float:
+    """The steps of a revolution of ``case``'s run: its steps over its simulated time."""
+    status = run_status(case)
+    steps = int(status.get("steps_total", status.get("steps", 0)))
+    sim = float(status.get("sim_seconds_total", 0.0))
+    period = float(status.get("period", 0.0))
+    if steps <= 0 or sim <= 0 or period <= 0:
+        raise StepCostError(f"{case}: its run record has no steps, simulated time or period"
+                            " (run it first)")
+    return steps / sim * period
+
+
+def cpu_ms_per_step(log_text: str) -> float:
+    """A step's CPU time [ms] from a solver log's ExecutionTime lines, without the start-up.
+
+    Examples
+    --------
+    >>> cpu_ms_per_step("ExecutionTime = 2 s\\nExecutionTime = 2.5 s\\nExecutionTime = 3 s\\n")
+    500.0
+    """
+    cpu = [float(x) for x in _EXECUTION.findall(log_text)]
+    if len(cpu) < 2:
+        raise StepCostError("the solver logged fewer than 2 steps")
+    return 1e3 * (cpu[-1] - cpu[0]) / (len(cpu) - 1)
+
+
+def measure_once(case: Path, steps: int) -> float:
+    """CPU ms a step of ``steps`` steps of ``case`` from its newest whole time, in scratch."""
+    scene = json.loads((case / "scene.json").read_text())
+    if int(scene.get("n_procs", 1)) > 1:
+        raise StepCostError(f"{case}: runs on {scene['n_procs']} ranks; this measures one")
+    with tempfile.TemporaryDirectory(prefix="step_cost_") as tmp:
+        work, solver, _ = scratch_case(case, Path(tmp), steps)
+        log = work / f"log.{solver}"
+        with open(log, "w") as out:
+            rc = subprocess.run([solver], cwd=work, stdout=out, stderr=subprocess.STDOUT).returncode
+        text = log.read_text()
+    if rc:
+        raise StepCostError(f"{case}: {solver} failed (exit {rc}):\n"
+                            + "\n".join(text.splitlines()[-10:]))
+    return cpu_ms_per_step(text)
+
+
+def measure(cases: list[Path], steps: int, rounds: int) -> list[dict]:
+    """One row per case: its steps a revolution, CPU ms a step (median of rounds), CPU s a rev."""
+    per_rev = {case: steps_per_revolution(case) for case in cases}
+    samples: dict[Path, list[float]] = {case: [] for case in cases}
+    for r in range(rounds):
+        for case in cases:
+            samples[case].append(measure_once(case, steps))
+            print(f"round {r + 1}/{rounds}: {case.name}: {samples[case][-1]:.1f} CPU ms a step",
+                  flush=True)
+    first = None
+    rows = []
+    for case in cases:
+        ms = statistics.median(samples[case])
+        cpu_rev = ms / 1e3 * per_rev[case]
+        first = first or cpu_rev
+        rows.append({"case": str(case), "steps": steps, "rounds": rounds,
+                     "steps_per_rev": per_rev[case], "cpu_ms_per_step": ms,
+                     "cpu_ms_per_step_spread": max(samples[case]) - min(samples[case]),
+                     "cpu_s_per_rev": cpu_rev, "relative_to_first": cpu_rev / first})
+    return rows
+
+
+def markdown(rows: list[dict]) -> str:
+    """The docs' table of the rows."""
+    return markdown_table(
+        ["case", "steps a revolution", "CPU ms a step", "CPU s a revolution", "relative"],
+        [[f"`{Path(r['case']).name}`", f"{float(r['steps_per_rev']):.0f}",
+          f"{float(r['cpu_ms_per_step']):.1f}", f"{float(r['cpu_s_per_rev']):.0f}",
+          f"{float(r['relative_to_first']):.2f}"] for r in rows])
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("cases", type=Path, nargs="+", help="finished one-rank run cases; the"
+                        " first is the one the others are relative to")
+    parser.add_argument("--steps", type=int, default=100, help="steps a measurement")
+    parser.add_argument("--rounds", type=int, default=2, help="turns each case takes")
+    parser.add_argument("-o", "--output", type=Path, default=OUTPUT)
+    args = parser.parse_args(argv)
+    require_positive(parser, args, "steps", "rounds")
+    if args.steps < 2:
+        parser.error("--steps must be at least 2 (a step's cost is taken between steps)")
+    try:
+        rows = measure(args.cases, args.steps, args.rounds)
+    except StepCostError as err:
+        sys.exit(f"bench_step_cost: {err}")
+    write_table(args.output, rows)
+    print(markdown(rows))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
