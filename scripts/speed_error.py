@@ -67,7 +67,7 @@ Usage::
 
     python scripts/speed_error.py [--defaults current|cell-centred-schaeffer|segregation] [--workdir DIR]
         [--jobs 2] [--only NAME ...] [--horizon 10] [-o docs/results/speed_error.csv]
-        [--archive DIR] [--rerun NAME ...] [--reference NAME]
+        [--archive DIR] [--rerun NAME ...] [--reference NAME] [--study NAME]
 """
 
 from __future__ import annotations
@@ -233,6 +233,9 @@ VARIANTS: dict[str, dict] = {
     # them) and "maxDeltaT 1e-2, 2 ranks" (the default on both cores)
     "maxCo 1.5, maxDeltaT 2e-2": {"max_co": 1.5, "max_delta_t": 2e-2},
     "maxCo 2, maxDeltaT 2e-2, 2 ranks": {"max_co": 2.0, "max_delta_t": 2e-2, "n_procs": 2},
+    "2 outer correctors, 1 alpha sub-cycle": {"n_outer_correctors": 2, "n_alpha_subcycles": 1},
+    "2 outer correctors, 1 alpha sub-cycle, 2 ranks": {
+        "n_outer_correctors": 2, "n_alpha_subcycles": 1, "n_procs": 2},
     "maxCo 2, maxDeltaT 2e-2, 1 alpha sub-cycle": {"max_co": 2.0, "max_delta_t": 2e-2,
                                                    "n_alpha_subcycles": 1},
     "maxCo 2, maxDeltaT 2e-2, 1 alpha sub-cycle, 2 ranks": {
@@ -291,10 +294,12 @@ def variant_scene(name: str, horizon: float, write_interval: float,
 # ----------------------------------------------------------------- the table, of these variants
 def table(names: list[str], cases: dict[str, Path], window_start: float,
           reference: str | None = None, archive: Path | None = None,
-          previous: Path | None = None, same_mesh_reference: str | None = None) -> list[dict]:
-    """:func:`speed_table.table` of this study's variants (reference: :data:`REFERENCE`)."""
+          previous: Path | None = None, same_mesh_reference: str | None = None,
+          study: str = "") -> list[dict]:
+    """:func:`speed_table.table` of this study's variants (reference: :data:`REFERENCE`;
+    the speed-ups over ``study``, by default :data:`STUDY`)."""
     return speed_table.table(names, cases, window_start, variants=VARIANTS,
-                             reference=reference or REFERENCE, study_setting=STUDY,
+                             reference=reference or REFERENCE, study_setting=study or STUDY,
                              archive=archive, previous=previous,
                              same_mesh_reference=same_mesh_reference)
 
@@ -336,6 +341,10 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--same-mesh-reference", default=SAME_MESH_REFERENCE,
                         help="a finer-stepped run on the scenes' mesh: the variants on that mesh"
                              " also get their errors against it (default: %(default)s)")
+    parser.add_argument("--study", default=STUDY,
+                        help="the study's fixed-step run the speed-ups are taken over (default:"
+                             " %(default)s; under --defaults work, where a fixed step from rest"
+                             " diverges, \"fixed dt 1e-3, no partial elimination\")")
     parser.add_argument("--horizon", type=float, default=10.0, help="simulated seconds")
     parser.add_argument("--window-start", type=float, default=4.0,
                         help="start of the averaging window [s]")
@@ -364,8 +373,8 @@ def _names(args: argparse.Namespace, study: Study) -> list[str]:
     """The variants of this call: ``--only``'s and the references; unknown names refused."""
     study.select(args.only)
     study.select(args.rerun, option="--rerun")
-    study.select([n for n in (args.reference, args.same_mesh_reference) if n],
-                 option="--reference/--same-mesh-reference")
+    study.select([n for n in (args.reference, args.same_mesh_reference, args.study) if n],
+                 option="--reference/--same-mesh-reference/--study")
     return [n for n in VARIANTS if not args.only or n in args.only
             or n in (args.reference, args.same_mesh_reference)]
 
@@ -384,7 +393,7 @@ def _report(args: argparse.Namespace, names: list[str], cases: dict[str, Path]) 
     """Measure what has run, write the table and the plot, print the summary."""
     try:
         rows = table(names, cases, args.window_start, args.reference, args.archive,
-                     args.output, args.same_mesh_reference)
+                     args.output, args.same_mesh_reference, args.study)
     except ValueError as err:
         sys.exit(f"speed_error: {err}")
     if not rows:

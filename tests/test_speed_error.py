@@ -96,14 +96,21 @@ def test_the_speed_up_is_over_the_study_s_setting_run_the_same_day(tmp_path):
     if not this_boot:
         pytest.skip("no /proc/sys/kernel/random/boot_id on this machine")
 
-    def speed_up(study_day: str, boot: str | None = this_boot) -> float:
-        study = {"variant": speed_error.STUDY, "status": "finished",
+    def speed_up(study_day: str, boot: str | None = this_boot,
+                 setting: str = speed_error.STUDY, over: str = "") -> float:
+        study = {"variant": setting, "status": "finished",
                  "wall_s_per_rev": 4000.0, "measured_on": study_day}
         write_table(previous, [study if boot is None else {**study, "boot_id": boot}])
-        rows = speed_error.table([name], {name: case}, 4.0, previous=previous)
-        return next(r for r in rows if r["variant"] == name)["speed_up_vs_study"]
+        rows = speed_error.table([name], {name: case}, 4.0, previous=previous, study=over)
+        return next(r for r in rows if r["variant"] == name).get("speed_up_vs_study",
+                                                                   math.nan)
 
     assert speed_up(today) == 4.0
+    # --study: over another fixed-step run (the new default's, where the
+    # study's own diverges), and only over that one
+    other = "fixed dt 1e-3, no partial elimination"
+    assert speed_up(today, setting=other, over=other) == 4.0
+    assert math.isnan(speed_up(today, setting=other))
     assert math.isnan(speed_up("2026-01-01"))     # another day's wall time: not compared
     # the same date in another boot of the machine (another working day's
     # machine), or a study measured before boots were recorded: not compared
@@ -157,6 +164,21 @@ def test_variants_change_the_named_defaults_only():
     schaeffer = speed_error.variant_scene("Schaeffer 45 deg on pf", 10.0, 0.25)
     assert (schaeffer.friction_angle, schaeffer.friction_pressure) == (45.0, "frictional")
     assert schaeffer.face_momentum is True
+
+
+def test_the_new_defaults_levers_change_only_what_they_name():
+    """Under --defaults work: the levers keep the mixture's work and partial elimination."""
+    default = speed_error.variant_scene("maxCo 1, maxDeltaT 1e-2", 30.0, 0.25, "work")
+    assert (default.pressure_work, default.partial_elimination,
+            default.relaxed_outer_pressure) == ("mixture", True, True)
+    combo = speed_error.variant_scene("2 outer correctors, 1 alpha sub-cycle, 2 ranks", 30.0,
+                                      0.25, "work")
+    assert (combo.n_outer_correctors, combo.n_alpha_subcycles, combo.n_procs) == (2, 1, 2)
+    assert (combo.max_co, combo.max_delta_t, combo.pressure_work) == (
+        default.max_co, default.max_delta_t, "mixture")
+    fixed = speed_error.variant_scene("fixed dt 1e-3, no partial elimination", 30.0, 0.25, "work")
+    assert (fixed.adjust_time_step, fixed.delta_t, fixed.partial_elimination) == (
+        False, 1e-3, False)
 
 
 def test_the_step_and_closure_variants_are_valid_scenes_under_the_segregation_defaults():

@@ -29,8 +29,12 @@ KNOWN_THETA_CAP = {n for n in HARD_CASES if "equilibrium Theta" in n}
 #: partition (the default since 2026-12-24) the 1e-3 s case has finished its
 #: 0.15 s too, so both may diverge (tests/test_openfoam.py checks that a
 #: divergence stops the run).
+#: A fixed 2e-3 s step from rest under the default's partial elimination
+#: diverges too (docs/stability.md); its remedy, the same step without it,
+#: must finish.
 MAY_DIVERGE = {"bidisperse: equilibrium Theta, fixed dt 1e-3",
-               "bidisperse: equilibrium Theta, fixed dt 5e-4"}
+               "bidisperse: equilibrium Theta, fixed dt 5e-4",
+               "bidisperse: fixed dt 2e-3"}
 
 
 @pytest.mark.parametrize("name", list(HARD_CASES))
