@@ -230,16 +230,27 @@ VARIANTS: dict[str, dict] = {
     # the new default's levers over a revolution (--defaults work, whose cap
     # is the scene table's 1e-2 s): besides "maxCo 2, maxDeltaT 2e-2", "2
     # outer correctors" (partial elimination removes the drag's lag between
-    # them) and "maxDeltaT 1e-2, 2 ranks" (the default on both cores)
+    # them), "maxDeltaT 1e-2, relaxed outer pressure, 1 alpha sub-cycle" and
+    # "maxDeltaT 1e-2, 2 ranks" (the default on both cores)
     "maxCo 1.5, maxDeltaT 2e-2": {"max_co": 1.5, "max_delta_t": 2e-2},
-    "maxCo 2, maxDeltaT 2e-2, 2 ranks": {"max_co": 2.0, "max_delta_t": 2e-2, "n_procs": 2},
+    "maxCo 1.5, maxDeltaT 2e-2, 2 ranks": {"max_co": 1.5, "max_delta_t": 2e-2, "n_procs": 2},
     "2 outer correctors, 1 alpha sub-cycle": {"n_outer_correctors": 2, "n_alpha_subcycles": 1},
     "2 outer correctors, 1 alpha sub-cycle, 2 ranks": {
         "n_outer_correctors": 2, "n_alpha_subcycles": 1, "n_procs": 2},
-    "maxCo 2, maxDeltaT 2e-2, 1 alpha sub-cycle": {"max_co": 2.0, "max_delta_t": 2e-2,
-                                                   "n_alpha_subcycles": 1},
-    "maxCo 2, maxDeltaT 2e-2, 1 alpha sub-cycle, 2 ranks": {
-        "max_co": 2.0, "max_delta_t": 2e-2, "n_alpha_subcycles": 1, "n_procs": 2},
+    # the levers within the tolerance, together
+    "maxCo 1.5, 2 outer correctors": {"max_co": 1.5, "max_delta_t": 2e-2,
+                                      "n_outer_correctors": 2},
+    "maxCo 1.5, 1 alpha sub-cycle": {"max_co": 1.5, "max_delta_t": 2e-2,
+                                     "n_alpha_subcycles": 1},
+    "maxCo 1.5, 1 alpha sub-cycle, 2 ranks": {"max_co": 1.5, "max_delta_t": 2e-2,
+                                              "n_alpha_subcycles": 1, "n_procs": 2},
+    "maxCo 1.5, 2 outer correctors, 2 ranks": {"max_co": 1.5, "max_delta_t": 2e-2,
+                                               "n_outer_correctors": 2, "n_procs": 2},
+    "maxCo 1.5, 2 outer correctors, 1 alpha sub-cycle": {
+        "max_co": 1.5, "max_delta_t": 2e-2, "n_outer_correctors": 2, "n_alpha_subcycles": 1},
+    "maxCo 1.5, 2 outer correctors, 1 alpha sub-cycle, 2 ranks": {
+        "max_co": 1.5, "max_delta_t": 2e-2, "n_outer_correctors": 2, "n_alpha_subcycles": 1,
+        "n_procs": 2},
     # and the default's step under that ramp, against it
     "maxCo 1, maxDeltaT 1e-2, mixture pressure from 0.15 to 0.25": {
         "max_delta_t": 0.01, "mixture_pressure_alpha0": 0.15, "mixture_pressure_alpha1": 0.25},
