@@ -141,3 +141,20 @@ def test_profile_groups_sum_the_outermost_sections_only(tmp_path, capsys):
     write_table(table, rows)
     assert main(["--grouped", str(table)]) == 0
     assert "| pressure (p_rgh, GAMG) | 20.0 % | 20.0 |" in capsys.readouterr().out
+
+
+def test_the_new_defaults_speed_tables_in_the_docs_are_their_csvs():
+    """docs/speed_error.md pastes two tables from their CSVs: they must not drift apart."""
+    from pathlib import Path
+
+    import speed_error
+    from bench_step_cost import markdown as cost_markdown
+    from postprocess.tables import read_table
+
+    root = Path(__file__).resolve().parent.parent
+    page = (root / "docs" / "speed_error.md").read_text()
+    speed = speed_error.markdown(root / "docs" / "results" / "speed_error_work.csv").strip()
+    assert speed.splitlines()[2] in page
+    assert speed in page, "rerun: python scripts/speed_error.py --defaults work --markdown"
+    cost = cost_markdown(read_table(root / "docs" / "results" / "step_cost_work.csv"))
+    assert cost in page, "rerun bench_step_cost's markdown (docs/speed_error.md's command)"
