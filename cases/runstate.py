@@ -63,11 +63,21 @@ class RunStatus:
     def revolutions(self) -> float:
         return self.sim_time / self.period if self.period else math.nan
 
-    def carry(self, previous: dict) -> "RunStatus":
-        """Take a resumed run's totals over from its ``previous`` record; returns itself.
+    def carry(self, previous: dict) -> RunStatus:
+        """Take a resumed run's totals over from its ``previous`` record.
 
-        The wall and simulated seconds, the steps, the peak memory and the
-        boots of all earlier invocations (:func:`carried_boots`).
+        Parameters
+        ----------
+        previous
+            The resumed run's last record (``run_status.json``); a field it
+            lacks, or holds as null, counts as none.
+
+        Returns
+        -------
+        RunStatus
+            Itself, with the wall and simulated seconds, the steps, the peak
+            memory and the boots of all earlier invocations
+            (:func:`carried_boots`).
 
         Examples
         --------
@@ -76,10 +86,11 @@ class RunStatus:
         >>> s.wall_seconds_total, s.steps_total, s.boots
         (2.0, 3, ['a', 'b'])
         """
-        self.wall_seconds_total = float(previous.get("wall_seconds_total", 0.0))
-        self.sim_seconds_total = float(previous.get("sim_seconds_total", 0.0))
-        self.peak_memory_mb = float(previous.get("peak_memory_mb", math.nan))
-        self.steps_total = int(previous.get("steps_total", previous.get("steps", 0)))
+        self.wall_seconds_total = float(previous.get("wall_seconds_total") or 0.0)
+        self.sim_seconds_total = float(previous.get("sim_seconds_total") or 0.0)
+        memory = previous.get("peak_memory_mb")
+        self.peak_memory_mb = math.nan if memory is None else float(memory)
+        self.steps_total = int(previous.get("steps_total") or previous.get("steps") or 0)
         self.boots = carried_boots(previous, self.boot_id)
         return self
 

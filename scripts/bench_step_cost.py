@@ -16,7 +16,9 @@ revolution of its own run (its run record: steps over simulated time,
 times the period), which gives the CPU seconds a revolution of every case
 under the same conditions. The steps at the horizon cost what a rolling
 bed's do; the spin-up's smaller steps are counted in the steps a
-revolution, at the rolling bed's cost.
+revolution, at the rolling bed's cost. The last step measured writes the
+fields, a small share of ``--steps`` steps. The CSV's ``steps`` is the
+steps of a measurement, ``steps_per_rev`` the run's.
 
 Usage::
 
@@ -27,6 +29,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import datetime
 import json
 import re
 import statistics
@@ -35,6 +38,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+from cases.runstate import machine_boot
 from postprocess.io import run_status
 from postprocess.tables import markdown_table, require_positive, write_table
 from profile_step import scratch_case
@@ -47,15 +51,28 @@ class StepCostError(RuntimeError):
     """A case that cannot be measured (not run, decomposed, or its solver failed)."""
 
 
+def check_case(case: Path) -> None:
+    """Refuse, before any case runs, a case that is not a finished one-rank run."""
+    scene = case / "scene.json"
+    if not scene.exists():
+        raise StepCostError(f"{case}: no scene.json (not a case of this suite)")
+    n_procs = int(json.loads(scene.read_text()).get("n_procs", 1))
+    if n_procs > 1:
+        raise StepCostError(f"{case}: runs on {n_procs} ranks; this measures one")
+    status = run_status(case).get("status", "")
+    if status != "finished":
+        raise StepCostError(f"{case}: its run is {status or 'not recorded'}, not finished"
+                            " (run it to its end first)")
+
+
 def steps_per_revolution(case: Path) -> float:
     """The steps of a revolution of ``case``'s run: its steps over its simulated time."""
     status = run_status(case)
-    steps = int(status.get("steps_total", status.get("steps", 0)))
-    sim = float(status.get("sim_seconds_total", 0.0))
-    period = float(status.get("period", 0.0))
+    steps = int(status.get("steps_total") or status.get("steps") or 0)
+    sim = float(status.get("sim_seconds_total") or 0.0)
+    period = float(status.get("period") or 0.0)
     if steps <= 0 or sim <= 0 or period <= 0:
-        raise StepCostError(f"{case}: its run record has no steps, simulated time or period"
-                            " (run it first)")
+        raise StepCostError(f"{case}: its run record has no steps, simulated time or period")
     return steps / sim * period
 
 
@@ -75,14 +92,16 @@ def cpu_ms_per_step(log_text: str) -> float:
 
 def measure_once(case: Path, steps: int) -> float:
     """CPU ms a step of ``steps`` steps of ``case`` from its newest whole time, in scratch."""
-    scene = json.loads((case / "scene.json").read_text())
-    if int(scene.get("n_procs", 1)) > 1:
-        raise StepCostError(f"{case}: runs on {scene['n_procs']} ranks; this measures one")
     with tempfile.TemporaryDirectory(prefix="step_cost_") as tmp:
         work, solver, _ = scratch_case(case, Path(tmp), steps)
         log = work / f"log.{solver}"
-        with open(log, "w") as out:
-            rc = subprocess.run([solver], cwd=work, stdout=out, stderr=subprocess.STDOUT).returncode
+        try:
+            with open(log, "w") as out:
+                rc = subprocess.run([solver], cwd=work, stdout=out,
+                                    stderr=subprocess.STDOUT).returncode
+        except FileNotFoundError:
+            raise StepCostError(f"{case}: its solver {solver} is not on PATH"
+                                " (source scripts/env.sh)") from None
         text = log.read_text()
     if rc:
         raise StepCostError(f"{case}: {solver} failed (exit {rc}):\n"
@@ -91,24 +110,34 @@ def measure_once(case: Path, steps: int) -> float:
 
 
 def measure(cases: list[Path], steps: int, rounds: int) -> list[dict]:
-    """One row per case: its steps a revolution, CPU ms a step (median of rounds), CPU s a rev."""
+    """One row per case: its steps a revolution, CPU ms a step (median of rounds), CPU s a rev.
+
+    Every case is checked before the first one runs.
+    """
+    if len(set(cases)) < len(cases):
+        raise StepCostError("a case is given twice")
+    for case in cases:
+        check_case(case)
     per_rev = {case: steps_per_revolution(case) for case in cases}
+    today, boot = datetime.date.today().isoformat(), machine_boot()[0]
     samples: dict[Path, list[float]] = {case: [] for case in cases}
     for r in range(rounds):
         for case in cases:
             samples[case].append(measure_once(case, steps))
             print(f"round {r + 1}/{rounds}: {case.name}: {samples[case][-1]:.1f} CPU ms a step",
                   flush=True)
-    first = None
+    first: float | None = None
     rows = []
     for case in cases:
         ms = statistics.median(samples[case])
         cpu_rev = ms / 1e3 * per_rev[case]
-        first = first or cpu_rev
+        if first is None:
+            first = cpu_rev
         rows.append({"case": str(case), "steps": steps, "rounds": rounds,
                      "steps_per_rev": per_rev[case], "cpu_ms_per_step": ms,
                      "cpu_ms_per_step_spread": max(samples[case]) - min(samples[case]),
-                     "cpu_s_per_rev": cpu_rev, "relative_to_first": cpu_rev / first})
+                     "cpu_s_per_rev": cpu_rev, "relative_to_first": cpu_rev / first,
+                     "measured_on": today, "boot_id": boot})
     return rows
 
 

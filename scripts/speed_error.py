@@ -65,7 +65,8 @@ them.
 
 Usage::
 
-    python scripts/speed_error.py [--defaults current|cell-centred-schaeffer|segregation] [--workdir DIR]
+    python scripts/speed_error.py [--defaults current|cell-centred-schaeffer|segregation|work]
+        [--workdir DIR]
         [--jobs 2] [--only NAME ...] [--horizon 10] [-o docs/results/speed_error.csv]
         [--archive DIR] [--rerun NAME ...] [--reference NAME] [--study NAME]
 """
@@ -231,26 +232,17 @@ VARIANTS: dict[str, dict] = {
     # is the scene table's 1e-2 s): besides "maxCo 2, maxDeltaT 2e-2", "2
     # outer correctors" (partial elimination removes the drag's lag between
     # them), "maxDeltaT 1e-2, relaxed outer pressure, 1 alpha sub-cycle" and
-    # "maxDeltaT 1e-2, 2 ranks" (the default on both cores)
+    # "maxDeltaT 1e-2, 2 ranks" (the default on both cores; not run under them)
     "maxCo 1.5, maxDeltaT 2e-2": {"max_co": 1.5, "max_delta_t": 2e-2},
     "maxCo 1.5, maxDeltaT 2e-2, 2 ranks": {"max_co": 1.5, "max_delta_t": 2e-2, "n_procs": 2},
     "2 outer correctors, 1 alpha sub-cycle": {"n_outer_correctors": 2, "n_alpha_subcycles": 1},
-    "2 outer correctors, 1 alpha sub-cycle, 2 ranks": {
-        "n_outer_correctors": 2, "n_alpha_subcycles": 1, "n_procs": 2},
-    # the levers within the tolerance, together
+    # the levers that pass alone, combined (each with the 2e-2 s cap)
     "maxCo 1.5, 2 outer correctors": {"max_co": 1.5, "max_delta_t": 2e-2,
                                       "n_outer_correctors": 2},
     "maxCo 1.5, 1 alpha sub-cycle": {"max_co": 1.5, "max_delta_t": 2e-2,
                                      "n_alpha_subcycles": 1},
-    "maxCo 1.5, 1 alpha sub-cycle, 2 ranks": {"max_co": 1.5, "max_delta_t": 2e-2,
-                                              "n_alpha_subcycles": 1, "n_procs": 2},
-    "maxCo 1.5, 2 outer correctors, 2 ranks": {"max_co": 1.5, "max_delta_t": 2e-2,
-                                               "n_outer_correctors": 2, "n_procs": 2},
     "maxCo 1.5, 2 outer correctors, 1 alpha sub-cycle": {
         "max_co": 1.5, "max_delta_t": 2e-2, "n_outer_correctors": 2, "n_alpha_subcycles": 1},
-    "maxCo 1.5, 2 outer correctors, 1 alpha sub-cycle, 2 ranks": {
-        "max_co": 1.5, "max_delta_t": 2e-2, "n_outer_correctors": 2, "n_alpha_subcycles": 1,
-        "n_procs": 2},
     # and the default's step under that ramp, against it
     "maxCo 1, maxDeltaT 1e-2, mixture pressure from 0.15 to 0.25": {
         "max_delta_t": 0.01, "mixture_pressure_alpha0": 0.15, "mixture_pressure_alpha1": 0.25},
@@ -259,6 +251,10 @@ VARIANTS: dict[str, dict] = {
         "mixture_pressure_alpha1": 0.25},
 }
 STUDY = "fixed dt 1e-3 (study)"
+#: the study's fixed step by --defaults, where it is not STUDY: under the
+#: "work" defaults a fixed step from rest can diverge with partial
+#: elimination, so their fixed step runs without it
+STUDIES = {"work": "fixed dt 1e-3, no partial elimination"}
 #: the finest step on the scenes' mesh, while the reference is on a finer
 #: mesh (None: the reference is on the scenes' mesh)
 SAME_MESH_REFERENCE: str | None = "maxCo 0.1"
@@ -352,10 +348,9 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--same-mesh-reference", default=SAME_MESH_REFERENCE,
                         help="a finer-stepped run on the scenes' mesh: the variants on that mesh"
                              " also get their errors against it (default: %(default)s)")
-    parser.add_argument("--study", default=STUDY,
+    parser.add_argument("--study",
                         help="the study's fixed-step run the speed-ups are taken over (default:"
-                             " %(default)s; under --defaults work, where a fixed step from rest"
-                             " diverges, \"fixed dt 1e-3, no partial elimination\")")
+                             f" {STUDY!r}; under --defaults work {STUDIES['work']!r})")
     parser.add_argument("--horizon", type=float, default=10.0, help="simulated seconds")
     parser.add_argument("--window-start", type=float, default=4.0,
                         help="start of the averaging window [s]")
@@ -502,6 +497,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.diff:
         print(diff(args.output or OUTPUTS[args.defaults][1], args.diff, args.only))
         return 0
+    args.study = args.study or STUDIES.get(args.defaults, STUDY)
     args.workdir = args.workdir or OUTPUTS[args.defaults][0]
     args.output = args.output or OUTPUTS[args.defaults][1]
     args.archive = args.archive or args.output.with_name(args.output.stem + "_compared")

@@ -371,6 +371,8 @@ def markdown(table: Path, same_mesh_reference: str | None = None) -> str:
     def cell(row: dict, key: str, fmt: str) -> str:
         if key == "ranks":
             return row.get(key) or "1"     # rows measured before ranks were recorded
+        if key == "wall_s_per_rev" and row.get("status") in ("diverged", "failed"):
+            return row["status"]           # a few steps scaled to a revolution: no cost
         return _number(row.get(key, ""), fmt) if fmt else (row.get(key, "") or "-")
 
     return (markdown_table([c[0] for c in columns],

@@ -90,7 +90,7 @@ HARD_CASES: dict[str, dict] = {
     "bidisperse: equilibrium Theta, fixed dt 5e-4": {
         "scene": _SIZE, "equilibrium": True, "adjust_time_step": False, "delta_t": 5e-4},
     # a fixed step from the bed at rest under the default's partial
-    # elimination (the adaptive step starts at 1.2e-4 s), and the remedy
+    # elimination (the adaptive step starts small), and the remedy
     # the scene table states for a fixed step: no partial elimination
     "bidisperse: fixed dt 2e-3": {"scene": _SIZE, "adjust_time_step": False, "delta_t": 2e-3},
     "bidisperse: fixed dt 1e-3": {"scene": _SIZE, "adjust_time_step": False, "delta_t": 1e-3},

@@ -20,14 +20,25 @@ def test_a_steps_cost_leaves_out_the_start_up():
         cpu_ms_per_step("ExecutionTime = 4.0 s\n")
 
 
-def test_a_case_not_run_is_refused_by_name(tmp_path):
+def test_a_case_not_run_is_refused_by_name(tmp_path, capsys):
     from bench_step_cost import main
 
-    (tmp_path / "case").mkdir()
-    with pytest.raises(SystemExit, match="case: its run record"):
-        main([str(tmp_path / "case"), "-o", str(tmp_path / "out.csv")])
-    with pytest.raises(SystemExit):
-        main([str(tmp_path / "case"), "--steps", "1"])
+    case = tmp_path / "case"
+    case.mkdir()
+    with pytest.raises(SystemExit, match="case: no scene.json"):
+        main([str(case), "-o", str(tmp_path / "out.csv")])
+    (case / "scene.json").write_text(json.dumps({"n_procs": 2}))
+    with pytest.raises(SystemExit, match="runs on 2 ranks"):
+        main([str(case), "-o", str(tmp_path / "out.csv")])
+    (case / "scene.json").write_text(json.dumps({"n_procs": 1}))
+    with pytest.raises(SystemExit, match="not recorded, not finished"):
+        main([str(case), "-o", str(tmp_path / "out.csv")])
+    with pytest.raises(SystemExit, match="given twice"):
+        main([str(case), str(case), "-o", str(tmp_path / "out.csv")])
+    with pytest.raises(SystemExit) as err:
+        main([str(case), "--steps", "1"])
+    assert err.value.code == 2 and "at least 2" in capsys.readouterr().err
+    assert not (tmp_path / "out.csv").exists()
 
 
 @requires_openfoam
@@ -49,7 +60,8 @@ def test_two_runs_measured_back_to_back_leave_the_cases_as_they_were(tmp_path):
     out = tmp_path / "cost.csv"
     assert main([*map(str, cases), "--steps", "6", "--rounds", "1", "-o", str(out)]) == 0
     assert [sorted(p.name for p in c.iterdir()) for c in cases] == before
-    rows = list(csv.DictReader(open(out)))
+    with open(out) as f:
+        rows = list(csv.DictReader(f))
     assert [r["case"] for r in rows] == [str(c) for c in cases]
     status = json.loads((cases[0] / "postProcessing" / "run_status.json").read_text())
     expected = status["steps_total"] / status["sim_seconds_total"] * status["period"]

@@ -155,6 +155,8 @@ def test_the_new_defaults_speed_tables_in_the_docs_are_their_csvs():
     page = (root / "docs" / "speed_error.md").read_text()
     speed = speed_error.markdown(root / "docs" / "results" / "speed_error_work.csv").strip()
     assert speed.splitlines()[2] in page
+    # the study's own fixed step diverged at its second step: no cost a revolution
+    assert speed.splitlines()[2].startswith("| fixed dt 1e-3 (study) | 5456 | 1 | diverged |")
     assert speed in page, "rerun: python scripts/speed_error.py --defaults work --markdown"
     cost = cost_markdown(read_table(root / "docs" / "results" / "step_cost_work.csv"))
     assert cost in page, "rerun bench_step_cost's markdown (docs/speed_error.md's command)"

@@ -171,11 +171,12 @@ def test_the_new_defaults_levers_change_only_what_they_name():
     default = speed_error.variant_scene("maxCo 1, maxDeltaT 1e-2", 30.0, 0.25, "work")
     assert (default.pressure_work, default.partial_elimination,
             default.relaxed_outer_pressure) == ("mixture", True, True)
-    combo = speed_error.variant_scene("2 outer correctors, 1 alpha sub-cycle, 2 ranks", 30.0,
-                                      0.25, "work")
-    assert (combo.n_outer_correctors, combo.n_alpha_subcycles, combo.n_procs) == (2, 1, 2)
+    combo = speed_error.variant_scene("2 outer correctors, 1 alpha sub-cycle", 30.0, 0.25, "work")
+    assert (combo.n_outer_correctors, combo.n_alpha_subcycles, combo.n_procs) == (2, 1, 1)
     assert (combo.max_co, combo.max_delta_t, combo.pressure_work) == (
         default.max_co, default.max_delta_t, "mixture")
+    ranks = speed_error.variant_scene("maxCo 1.5, maxDeltaT 2e-2, 2 ranks", 30.0, 0.25, "work")
+    assert (ranks.max_co, ranks.max_delta_t, ranks.n_procs) == (1.5, 2e-2, 2)
     fixed = speed_error.variant_scene("fixed dt 1e-3, no partial elimination", 30.0, 0.25, "work")
     assert (fixed.adjust_time_step, fixed.delta_t, fixed.partial_elimination) == (
         False, 1e-3, False)
