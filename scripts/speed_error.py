@@ -379,8 +379,8 @@ def _names(args: argparse.Namespace, study: Study) -> list[str]:
     """The variants of this call: ``--only``'s and the references; unknown names refused."""
     study.select(args.only)
     study.select(args.rerun, option="--rerun")
-    study.select([n for n in (args.reference, args.same_mesh_reference, args.study) if n],
-                 option="--reference/--same-mesh-reference/--study")
+    study.select([n for n in (args.reference, args.same_mesh_reference) if n],
+                 option="--reference/--same-mesh-reference")
     return [n for n in VARIANTS if not args.only or n in args.only
             or n in (args.reference, args.same_mesh_reference)]
 
@@ -497,6 +497,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.diff:
         print(diff(args.output or OUTPUTS[args.defaults][1], args.diff, args.only))
         return 0
+    if args.study:
+        Study(VARIANTS).select([args.study], option="--study")
     args.study = args.study or STUDIES.get(args.defaults, STUDY)
     args.workdir = args.workdir or OUTPUTS[args.defaults][0]
     args.output = args.output or OUTPUTS[args.defaults][1]
