@@ -51,23 +51,21 @@ class StepCostError(RuntimeError):
     """A case that cannot be measured (not run, decomposed, or its solver failed)."""
 
 
-def check_case(case: Path) -> None:
-    """Refuse, before any case runs, a case that is not a finished one-rank run."""
+def steps_per_revolution(case: Path) -> float:
+    """The steps of a revolution of ``case``'s finished one-rank run: its steps over its time.
+
+    Refuses a case that is not a finished one-rank run of this suite.
+    """
     scene = case / "scene.json"
     if not scene.exists():
         raise StepCostError(f"{case}: no scene.json (not a case of this suite)")
     n_procs = int(json.loads(scene.read_text()).get("n_procs", 1))
     if n_procs > 1:
         raise StepCostError(f"{case}: runs on {n_procs} ranks; this measures one")
-    status = run_status(case).get("status", "")
-    if status != "finished":
-        raise StepCostError(f"{case}: its run is {status or 'not recorded'}, not finished"
-                            " (run it to its end first)")
-
-
-def steps_per_revolution(case: Path) -> float:
-    """The steps of a revolution of ``case``'s run: its steps over its simulated time."""
     status = run_status(case)
+    if status.get("status") != "finished":
+        raise StepCostError(f"{case}: its run is {status.get('status') or 'not recorded'},"
+                            " not finished (run it to its end first)")
     steps = int(status.get("steps_total") or status.get("steps") or 0)
     sim = float(status.get("sim_seconds_total") or 0.0)
     period = float(status.get("period") or 0.0)
@@ -116,8 +114,6 @@ def measure(cases: list[Path], steps: int, rounds: int) -> list[dict]:
     """
     if len(set(cases)) < len(cases):
         raise StepCostError("a case is given twice")
-    for case in cases:
-        check_case(case)
     per_rev = {case: steps_per_revolution(case) for case in cases}
     today, boot = datetime.date.today().isoformat(), machine_boot()[0]
     samples: dict[Path, list[float]] = {case: [] for case in cases}

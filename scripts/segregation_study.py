@@ -277,16 +277,15 @@ STUDY = Study({name: overrides for name, (overrides, _) in VARIANTS.items()})
 #: replaced it); the variants called "default closures" are the scene
 #: table's closures under it
 CONTACT = {"segregation_pressure_gradient": "contact", "segregation_gate": "none"}
-#: every variant that names no pressure work or drag coupling takes the
-#: former ones (cases.variants.BEFORE_PRESSURE_WORK), so that the variants
-#: made then stay as they were; the variants called "default closures" are
-#: the scene table's closures under them unless they name the work
 
 
 def variant_scene(name: str, cells: int, revolutions: float):
     """The scene of variant ``name``, run for ``revolutions``."""
     overrides, own_cells = VARIANTS[name]
     base = SCENE_OF.get(name, SCENE)
+    # a variant that names no pressure work or drag coupling takes the former
+    # ones (BEFORE_PRESSURE_WORK), so that the variants made then stay as they
+    # were; "default closures" are the scene table's closures under them
     scene = load_scene(base, cells=own_cells or cells, stop_when_steady=False,
                        **({"write_interval": 1.0} if base == SCENE else {}),
                        **{**CONTACT, **BEFORE_PRESSURE_WORK, **overrides})

@@ -282,7 +282,6 @@ DEFAULTS: dict[str, dict] = {
     "work": {"relaxed_outer_pressure": True, "pressure_work": "mixture",
              "partial_elimination": True},
 }
-
 #: where each defaults' cases and table go unless told
 OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),
            "cell-centred-schaeffer": (Path("run/speed_error"), Path("docs/results/speed_error_cell_centred_schaeffer.csv")),
@@ -497,8 +496,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.diff:
         print(diff(args.output or OUTPUTS[args.defaults][1], args.diff, args.only))
         return 0
-    if args.study:
-        Study(VARIANTS).select([args.study], option="--study")
+    given_study = args.study
     args.study = args.study or STUDIES.get(args.defaults, STUDY)
     args.workdir = args.workdir or OUTPUTS[args.defaults][0]
     args.output = args.output or OUTPUTS[args.defaults][1]
@@ -506,6 +504,8 @@ def main(argv: list[str] | None = None) -> int:
     # the restart archives of the variants stopped part-way (cases.restart)
     runs = args.output.with_name(args.output.stem + "_runs")
     study = Study(VARIANTS)
+    if given_study:          # the defaults' own study needs no check (a test's table lacks it)
+        study.select([given_study], option="--study")
     names = _names(args, study)
     with study.workdir(args.workdir) as workdir:
         cases = {n: study.case(workdir, n) for n in names}
