@@ -291,7 +291,7 @@ def request_stop(signum: int | None = None, _frame=None) -> None:
     _STOP_REQUESTED = True
 
 
-def _commands(case: Path, solver: str, n_procs: int) -> tuple[list[list[str]], list[str]]:
+def solver_commands(case: Path, solver: str, n_procs: int) -> tuple[list[list[str]], list[str]]:
     """(preparation commands, solver command)."""
     if n_procs <= 1:
         return [], [solver]
@@ -455,7 +455,7 @@ def run_case(case: Path, resume: bool = True, end_time: float | None = None,
         status.carry(previous)
     log_path = case / f"log.{solver}"
     status_path.write_text(json.dumps(asdict(status), indent=2) + "\n")   # "running"
-    prep, cmd = _commands(case, solver, scene.n_procs)
+    prep, cmd = solver_commands(case, solver, scene.n_procs)
     for c in prep:
         with open(case / f"log.{c[0]}", "w") as log:
             if subprocess.run(c, cwd=case, stdout=log, stderr=subprocess.STDOUT).returncode:

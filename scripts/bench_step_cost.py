@@ -20,10 +20,18 @@ revolution, at the rolling bed's cost. The last step measured writes the
 fields, a small share of ``--steps`` steps. The CSV's ``steps`` is the
 steps of a measurement, ``steps_per_rev`` the run's.
 
+``--side-by-side`` also measures each case, in each round right after its
+own turn, as two copies at once, one on each core (column ``mode``): what a
+step costs while a sweep runs another case beside it. ``--two-ranks``
+measures it decomposed over both cores (the template's slabs,
+``decomposePar``, ``mpirun``): rank 0's CPU time, which under Open MPI's
+polling is its wall time. Together they say whether one case should take
+both cores or a sweep one case a core.
+
 Usage::
 
     python scripts/bench_step_cost.py CASE [CASE ...] [--steps 100] [--rounds 2]
-        [-o docs/results/step_cost.csv]
+        [--side-by-side] [--two-ranks] [-o docs/results/step_cost.csv]
 """
 
 from __future__ import annotations
@@ -36,8 +44,12 @@ import statistics
 import subprocess
 import sys
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from foamlib import FoamFile
+
+from cases.run import solver_commands
 from cases.runstate import machine_boot
 from postprocess.io import run_status
 from postprocess.tables import markdown_table, require_positive, write_table
@@ -88,18 +100,28 @@ def cpu_ms_per_step(log_text: str) -> float:
     return 1e3 * (cpu[-1] - cpu[0]) / (len(cpu) - 1)
 
 
-def measure_once(case: Path, steps: int) -> float:
-    """CPU ms a step of ``steps`` steps of ``case`` from its newest whole time, in scratch."""
+def measure_once(case: Path, steps: int, ranks: int = 1) -> float:
+    """CPU ms a step (rank 0's) of ``steps`` steps of ``case`` from its newest whole time, in scratch."""
     with tempfile.TemporaryDirectory(prefix="step_cost_") as tmp:
         work, solver, _ = scratch_case(case, Path(tmp), steps)
+        if ranks > 1:
+            with FoamFile(work / "system" / "decomposeParDict") as decompose:
+                decompose["numberOfSubdomains"] = ranks
+                decompose["coeffs"] = {"n": [1, ranks, 1]}
+        prep, command = solver_commands(work, solver, ranks)
         log = work / f"log.{solver}"
         try:
+            for step in prep:
+                subprocess.run(step, cwd=work, check=True, capture_output=True)
             with open(log, "w") as out:
-                rc = subprocess.run([solver], cwd=work, stdout=out,
+                rc = subprocess.run(command, cwd=work, stdout=out,
                                     stderr=subprocess.STDOUT).returncode
-        except FileNotFoundError:
-            raise StepCostError(f"{case}: its solver {solver} is not on PATH"
+        except FileNotFoundError as err:
+            raise StepCostError(f"{case}: {err.filename} is not on PATH"
                                 " (source scripts/env.sh)") from None
+        except subprocess.CalledProcessError as err:
+            raise StepCostError(f"{case}: {' '.join(err.cmd)} failed:\n"
+                                + err.stderr.decode(errors="replace")[-800:]) from None
         text = log.read_text()
     if rc:
         raise StepCostError(f"{case}: {solver} failed (exit {rc}):\n"
@@ -107,43 +129,65 @@ def measure_once(case: Path, steps: int) -> float:
     return cpu_ms_per_step(text)
 
 
-def measure(cases: list[Path], steps: int, rounds: int) -> list[dict]:
-    """One row per case: its steps a revolution, CPU ms a step (median of rounds), CPU s a rev.
+ALONE, SIDE_BY_SIDE, TWO_RANKS = "alone", "side by side", "2 ranks"
 
-    Every case is checked before the first one runs.
+
+def measure_pair(case: Path, steps: int) -> list[float]:
+    """CPU ms a step of two copies of ``case``'s steps run at once (:func:`measure_once`)."""
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return list(pool.map(lambda _: measure_once(case, steps), range(2)))
+
+
+def measure(cases: list[Path], steps: int, rounds: int,
+            side_by_side: bool = False, two_ranks: bool = False) -> list[dict]:
+    """One row per case (and mode): its steps a revolution, CPU ms a step (median), CPU s a rev.
+
+    Every case is checked before the first one runs. With ``side_by_side``,
+    a row per case holds the steps of two copies run at once; with
+    ``two_ranks``, one holds them decomposed over two ranks.
     """
     if len(set(cases)) < len(cases):
         raise StepCostError("a case is given twice")
     per_rev = {case: steps_per_revolution(case) for case in cases}
     today, boot = datetime.date.today().isoformat(), machine_boot()[0]
-    samples: dict[Path, list[float]] = {case: [] for case in cases}
+    modes = [ALONE] + [SIDE_BY_SIDE] * side_by_side + [TWO_RANKS] * two_ranks
+    samples: dict[tuple[Path, str], list[float]] = {(c, m): [] for c in cases for m in modes}
     for r in range(rounds):
         for case in cases:
-            samples[case].append(measure_once(case, steps))
-            print(f"round {r + 1}/{rounds}: {case.name}: {samples[case][-1]:.1f} CPU ms a step",
-                  flush=True)
+            for mode in modes:
+                got = (measure_pair(case, steps) if mode == SIDE_BY_SIDE
+                       else [measure_once(case, steps, 2 if mode == TWO_RANKS else 1)])
+                samples[case, mode] += got
+                print(f"round {r + 1}/{rounds}: {case.name} ({mode}): "
+                      + ", ".join(f"{ms:.1f}" for ms in got) + " CPU ms a step", flush=True)
     first: float | None = None
     rows = []
     for case in cases:
-        ms = statistics.median(samples[case])
-        cpu_rev = ms / 1e3 * per_rev[case]
-        if first is None:
-            first = cpu_rev
-        rows.append({"case": str(case), "steps": steps, "rounds": rounds,
-                     "steps_per_rev": per_rev[case], "cpu_ms_per_step": ms,
-                     "cpu_ms_per_step_spread": max(samples[case]) - min(samples[case]),
-                     "cpu_s_per_rev": cpu_rev, "relative_to_first": cpu_rev / first,
-                     "measured_on": today, "boot_id": boot})
+        for mode in modes:
+            got = samples[case, mode]
+            ms = statistics.median(got)
+            cpu_rev = ms / 1e3 * per_rev[case]
+            if first is None:
+                first = cpu_rev
+            rows.append({"case": str(case), **({"mode": mode} if len(modes) > 1 else {}),
+                         "steps": steps, "rounds": rounds,
+                         "steps_per_rev": per_rev[case], "cpu_ms_per_step": ms,
+                         "cpu_ms_per_step_spread": max(got) - min(got),
+                         "cpu_s_per_rev": cpu_rev, "relative_to_first": cpu_rev / first,
+                         "measured_on": today, "boot_id": boot})
     return rows
 
 
 def markdown(rows: list[dict]) -> str:
-    """The docs' table of the rows."""
+    """The docs' table of the rows (with their ``mode`` where they were measured side by side)."""
+    modes = any(r.get("mode") for r in rows)
     return markdown_table(
-        ["case", "steps a revolution", "CPU ms a step", "CPU s a revolution", "relative"],
-        [[f"`{Path(r['case']).name}`", f"{float(r['steps_per_rev']):.0f}",
-          f"{float(r['cpu_ms_per_step']):.1f}", f"{float(r['cpu_s_per_rev']):.0f}",
-          f"{float(r['relative_to_first']):.2f}"] for r in rows])
+        ["case"] + ["mode"] * modes
+        + ["steps a revolution", "CPU ms a step", "CPU s a revolution", "relative"],
+        [[f"`{Path(r['case']).name}`"] + [r.get("mode", ALONE)] * modes
+         + [f"{float(r['steps_per_rev']):.0f}",
+            f"{float(r['cpu_ms_per_step']):.1f}", f"{float(r['cpu_s_per_rev']):.0f}",
+            f"{float(r['relative_to_first']):.2f}"] for r in rows])
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -152,13 +196,17 @@ def main(argv: list[str] | None = None) -> int:
                         " first is the one the others are relative to")
     parser.add_argument("--steps", type=int, default=100, help="steps a measurement")
     parser.add_argument("--rounds", type=int, default=2, help="turns each case takes")
+    parser.add_argument("--side-by-side", action="store_true",
+                        help="also measure two copies of each case at once, one a core")
+    parser.add_argument("--two-ranks", action="store_true",
+                        help="also measure each case decomposed over two ranks")
     parser.add_argument("-o", "--output", type=Path, default=OUTPUT)
     args = parser.parse_args(argv)
     require_positive(parser, args, "steps", "rounds")
     if args.steps < 2:
         parser.error("--steps must be at least 2 (a step's cost is taken between steps)")
     try:
-        rows = measure(args.cases, args.steps, args.rounds)
+        rows = measure(args.cases, args.steps, args.rounds, args.side_by_side, args.two_ranks)
     except StepCostError as err:
         sys.exit(f"bench_step_cost: {err}")
     write_table(args.output, rows)

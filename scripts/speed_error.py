@@ -232,7 +232,7 @@ VARIANTS: dict[str, dict] = {
     # is the scene table's 1e-2 s): besides "maxCo 2, maxDeltaT 2e-2", "2
     # outer correctors" (partial elimination removes the drag's lag between
     # them), "maxDeltaT 1e-2, relaxed outer pressure, 1 alpha sub-cycle" and
-    # "maxDeltaT 1e-2, 2 ranks" (the default on both cores; not run under them)
+    # "maxDeltaT 1e-2, 2 ranks" (the default on both cores)
     "maxCo 1.5, maxDeltaT 2e-2": {"max_co": 1.5, "max_delta_t": 2e-2},
     "maxCo 1.5, maxDeltaT 2e-2, 2 ranks": {"max_co": 1.5, "max_delta_t": 2e-2, "n_procs": 2},
     "2 outer correctors, 1 alpha sub-cycle": {"n_outer_correctors": 2, "n_alpha_subcycles": 1},

@@ -72,3 +72,24 @@ def test_two_runs_measured_back_to_back_leave_the_cases_as_they_were(tmp_path):
     for r in rows:
         assert float(r["cpu_s_per_rev"]) == pytest.approx(
             float(r["cpu_ms_per_step"]) / 1e3 * float(r["steps_per_rev"]))
+    # side by side: the same steps as two copies at once; and decomposed on two ranks
+    pair = tmp_path / "pair.csv"
+    assert main([str(cases[1]), "--steps", "6", "--rounds", "1", "--side-by-side",
+                 "--two-ranks", "-o", str(pair)]) == 0
+    with open(pair) as f:
+        rows = list(csv.DictReader(f))
+    assert [r["mode"] for r in rows] == ["alone", "side by side", "2 ranks"]
+    assert all(float(r["cpu_ms_per_step"]) > 0 for r in rows)
+    assert [sorted(p.name for p in c.iterdir()) for c in cases] == before
+
+
+def test_the_table_names_the_mode_only_where_cases_ran_side_by_side():
+    from bench_step_cost import markdown
+
+    row = {"case": "run/x/a", "steps_per_rev": 6000.0, "cpu_ms_per_step": 170.0,
+           "cpu_s_per_rev": 1020.0, "relative_to_first": 1.0}
+    assert markdown([row]).splitlines()[2] == "| `a` | 6000 | 170.0 | 1020 | 1.00 |"
+    paired = markdown([{**row, "mode": "alone"},
+                       {**row, "mode": "side by side", "relative_to_first": 1.02}])
+    assert paired.splitlines()[0].startswith("| case | mode | steps a revolution |")
+    assert paired.splitlines()[3] == "| `a` | side by side | 6000 | 170.0 | 1020 | 1.02 |"

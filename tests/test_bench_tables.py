@@ -160,3 +160,25 @@ def test_the_new_defaults_speed_tables_in_the_docs_are_their_csvs():
     assert speed in page, "rerun: python scripts/speed_error.py --defaults work --markdown"
     cost = cost_markdown(read_table(root / "docs" / "results" / "step_cost_work.csv"))
     assert cost in page, "rerun bench_step_cost's markdown (docs/speed_error.md's command)"
+    ranks = cost_markdown(read_table(root / "docs" / "results" / "step_cost_ranks.csv"))
+    assert "| side by side |" in ranks and "| 2 ranks |" in ranks
+    assert ranks in page, "paste bench_step_cost's table of step_cost_ranks.csv"
+
+
+def test_the_two_outer_correctors_tables_in_stability_md_are_their_csvs():
+    """docs/stability.md pastes the hard cases and the bursts of two outer correctors."""
+    from pathlib import Path
+
+    import stability
+    import theta_bursts
+    from postprocess.tables import read_table
+
+    root = Path(__file__).resolve().parent.parent
+    page = (root / "docs" / "stability.md").read_text()
+    results = root / "docs" / "results"
+    assert stability.markdown(results / "stability_2rev_outer2.csv", []) in page
+    bursts = theta_bursts.markdown(read_table(results / "theta_bursts.csv"))
+    assert bursts in page, "rerun: python scripts/theta_bursts.py --markdown"
+    # two outer correctors burst where three do not
+    rows = {r["n_outer_correctors"]: r for r in read_table(results / "theta_bursts.csv")}
+    assert int(rows["2"]["burst_writes"]) > 0 and int(rows["3"]["burst_writes"]) == 0
