@@ -66,6 +66,16 @@ def copy_set_up(case: Path, start: Path, work: Path) -> None:
     shutil.copytree(start, work / start.name)
 
 
+def scratch_copy(case: Path, start: Path, work: Path, control: dict) -> None:
+    """Copy ``case``'s set-up and time folder ``start`` into ``work`` (unless it holds them) and
+    set the entries ``control`` of its controlDict: a scratch case to run beside ``case``."""
+    if not (work / "system" / "controlDict").exists():
+        copy_set_up(case, start, work)
+    with FoamFile(work / "system" / "controlDict") as dictionary:
+        for key, value in control.items():
+            dictionary[key] = value
+
+
 def newest_whole(case: Path) -> Path:
     """The newest written time holding the velocities (thinned times hold alpha alone)."""
     times = [(t, path) for t, path in time_folders(case) if t > 0]
@@ -104,15 +114,13 @@ def profile(case: Path, sim_time: float, solver: str | None = None) -> list[dict
     solver = solver or json.loads((case / "scene.json").read_text())["solver"]
     with tempfile.TemporaryDirectory(prefix="profile_") as tmp:
         work = Path(tmp)
-        copy_set_up(case, start, work)
         t0 = float(start.name)
-        control = FoamFile(work / "system" / "controlDict")
-        control["startFrom"] = "latestTime"
-        control["endTime"] = t0 + sim_time
-        control["writeControl"] = "adjustableRunTime"
-        control["writeInterval"] = sim_time      # one write: the end, with the timings
-        control["profiling"] = {"active": True, "cpuInfo": False, "memInfo": False,
-                                "sysInfo": False}
+        # one write: the end, with the timings
+        scratch_copy(case, start, work, {
+            "startFrom": "latestTime", "endTime": t0 + sim_time,
+            "writeControl": "adjustableRunTime", "writeInterval": sim_time,
+            "profiling": {"active": True, "cpuInfo": False, "memInfo": False,
+                          "sysInfo": False}})
         with open(work / f"log.{solver}", "w") as log:
             if subprocess.run([solver], cwd=work, stdout=log, stderr=subprocess.STDOUT).returncode:
                 raise SystemExit(f"bench_profile: {solver} failed; see its log:\n"

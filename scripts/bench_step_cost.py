@@ -121,10 +121,11 @@ def measure_once(case: Path, steps: int, ranks: int = 1) -> float:
                                 " (source scripts/env.sh)") from None
         except subprocess.CalledProcessError as err:
             raise StepCostError(f"{case}: {' '.join(err.cmd)} failed:\n"
-                                + err.stderr.decode(errors="replace")[-800:]) from None
+                                + (err.stdout + err.stderr).decode(errors="replace")[-800:]
+                                ) from None
         text = log.read_text()
     if rc:
-        raise StepCostError(f"{case}: {solver} failed (exit {rc}):\n"
+        raise StepCostError(f"{case}: {' '.join(command)} failed (exit {rc}):\n"
                             + "\n".join(text.splitlines()[-10:]))
     return cpu_ms_per_step(text)
 

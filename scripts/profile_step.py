@@ -53,7 +53,7 @@ from pathlib import Path
 
 from foamlib import FoamFile
 
-from bench_profile import copy_set_up, newest_whole
+from bench_profile import newest_whole, scratch_copy
 from postprocess.tables import markdown_table, read_table_option, require_positive, write_table
 
 OUTPUT = Path("docs/results/profile_step.csv")
@@ -92,19 +92,16 @@ def scratch_case(case: Path, work: Path, steps: int) -> tuple[Path, str, float]:
     """
     start = newest_whole(case)
     solver = json.loads((case / "scene.json").read_text())["solver"]
-    copy_set_up(case, start, work)
     t0 = float(start.name)
+    # the write after ``steps`` steps ends the run
+    scratch_copy(case, start, work, {"startFrom": "latestTime", "stopAt": "nextWrite",
+                                      "endTime": t0 + 1e6, "writeControl": "timeStep",
+                                      "writeInterval": steps})
     # the time index counted from 0, so that the first write (and the stop) is after ``steps``
     uniform_time = work / start.name / "uniform" / "time"
     if uniform_time.exists():
         with FoamFile(uniform_time) as f:
             f["index"] = 0
-    with FoamFile(work / "system" / "controlDict") as control:
-        control["startFrom"] = "latestTime"
-        control["stopAt"] = "nextWrite"
-        control["endTime"] = t0 + 1e6        # the write after ``steps`` steps ends the run
-        control["writeControl"] = "timeStep"
-        control["writeInterval"] = steps
     return work, solver, t0
 
 

@@ -79,7 +79,10 @@ def test_two_runs_measured_back_to_back_leave_the_cases_as_they_were(tmp_path):
     with open(pair) as f:
         rows = list(csv.DictReader(f))
     assert [r["mode"] for r in rows] == ["alone", "side by side", "2 ranks"]
-    assert all(float(r["cpu_ms_per_step"]) > 0 for r in rows)
+    assert float(rows[0]["relative_to_first"]) == 1.0
+    for r in rows:
+        assert float(r["relative_to_first"]) == pytest.approx(
+            float(r["cpu_ms_per_step"]) / float(rows[0]["cpu_ms_per_step"]))
     assert [sorted(p.name for p in c.iterdir()) for c in cases] == before
 
 
