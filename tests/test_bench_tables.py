@@ -160,13 +160,16 @@ def test_the_new_defaults_speed_tables_in_the_docs_are_their_csvs():
     assert speed in page, "rerun: python scripts/speed_error.py --defaults work --markdown"
     cost = cost_markdown(read_table(root / "docs" / "results" / "step_cost_work.csv"))
     assert cost in page, "rerun bench_step_cost's markdown (docs/speed_error.md's command)"
+    alpha1 = cost_markdown(read_table(root / "docs" / "results" / "step_cost_alpha1.csv"))
+    assert alpha1 in page, "paste bench_step_cost's table of step_cost_alpha1.csv"
     ranks = cost_markdown(read_table(root / "docs" / "results" / "step_cost_ranks.csv"))
     assert "| side by side |" in ranks and "| 2 ranks |" in ranks
     assert ranks in page, "paste bench_step_cost's table of step_cost_ranks.csv"
 
 
-def test_the_two_outer_correctors_tables_in_stability_md_are_their_csvs():
-    """docs/stability.md pastes the hard cases and the bursts of two outer correctors."""
+def test_the_loop_levers_tables_in_stability_md_are_their_csvs():
+    """docs/stability.md pastes the hard cases of one alpha sub-cycle and two outer correctors,
+    and the bursts."""
     from pathlib import Path
 
     import stability
@@ -177,8 +180,11 @@ def test_the_two_outer_correctors_tables_in_stability_md_are_their_csvs():
     page = (root / "docs" / "stability.md").read_text()
     results = root / "docs" / "results"
     assert stability.markdown(results / "stability_2rev_outer2.csv", []) in page
+    assert stability.markdown(results / "stability_2rev_alpha1.csv", []) in page
     bursts = theta_bursts.markdown(read_table(results / "theta_bursts.csv"))
     assert bursts in page, "rerun: python scripts/theta_bursts.py --markdown"
-    # two outer correctors burst where three do not
-    rows = {r["n_outer_correctors"]: r for r in read_table(results / "theta_bursts.csv")}
-    assert int(rows["2"]["burst_writes"]) > 0 and int(rows["3"]["burst_writes"]) == 0
+    # two outer correctors burst where three do not, with either alpha sub-cycles
+    rows = {(r["n_outer_correctors"], r["n_alpha_subcycles"]): r
+            for r in read_table(results / "theta_bursts.csv")}
+    assert int(rows["2", "2"]["burst_writes"]) > 0
+    assert int(rows["3", "2"]["burst_writes"]) == int(rows["3", "1"]["burst_writes"]) == 0
