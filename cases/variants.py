@@ -40,10 +40,6 @@ CELL_CENTRED_SCHAEFFER_DEFAULTS = {**SCHAEFFER_PF_DEFAULTS, "face_momentum": Fal
 #: correctors. The studies measured under them pin them.
 BEFORE_PRESSURE_WORK = {"pressure_work": "phase", "partial_elimination": False}
 
-#: The bidisperse scenes' sub-cycles of the phase fractions until
-#: 2026-12-25 (the solver's 2, now 1): the studies measured under them pin them.
-TWO_ALPHA_SUBCYCLES = {"n_alpha_subcycles": 2}
-
 
 def select(only: list[str] | None, known: Iterable[str], what: str = "variant",
            option: str = "--only") -> list[str]:

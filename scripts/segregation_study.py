@@ -58,7 +58,7 @@ from cases.restart import restore_or_start_over
 from cases.run import run_case, written_times
 from cases.scene import RESUMABLE, dem_references, judged_as, load_scene
 from cases.study import Study, add_arguments
-from cases.variants import BEFORE_PRESSURE_WORK, TWO_ALPHA_SUBCYCLES
+from cases.variants import BEFORE_PRESSURE_WORK
 from postprocess.io import CaseError, DrumCase, run_status, series_gaps
 from postprocess.tables import markdown_table, read_table
 
@@ -283,14 +283,12 @@ def variant_scene(name: str, cells: int, revolutions: float):
     """The scene of variant ``name``, run for ``revolutions``."""
     overrides, own_cells = VARIANTS[name]
     base = SCENE_OF.get(name, SCENE)
-    # a variant that names no pressure work, drag coupling or alpha
-    # sub-cycles takes the former ones (BEFORE_PRESSURE_WORK,
-    # TWO_ALPHA_SUBCYCLES), so that the variants made then stay as they were;
-    # "default closures" are the scene table's closures under them
+    # a variant that names no pressure work or drag coupling takes the former
+    # ones (BEFORE_PRESSURE_WORK), so that the variants made then stay as they
+    # were; "default closures" are the scene table's closures under them
     scene = load_scene(base, cells=own_cells or cells, stop_when_steady=False,
                        **({"write_interval": 1.0} if base == SCENE else {}),
-                       **{**CONTACT, **BEFORE_PRESSURE_WORK, **TWO_ALPHA_SUBCYCLES,
-                          **overrides})
+                       **{**CONTACT, **BEFORE_PRESSURE_WORK, **overrides})
     return dataclasses.replace(scene, end_time=revolutions * scene.period)
 
 

@@ -84,7 +84,7 @@ from cases.run import reached_end
 from cases.scene import load_scene
 from cases.study import Study
 from cases.variants import (BEFORE_PRESSURE_WORK, CELL_CENTRED_SCHAEFFER_DEFAULTS,
-                            SCHAEFFER_PF_DEFAULTS, TWO_ALPHA_SUBCYCLES, prepare_case)
+                            SCHAEFFER_PF_DEFAULTS, prepare_case)
 from postprocess.io import RUN_STATUS, run_status
 from postprocess.tables import write_table
 import speed_table
@@ -267,24 +267,20 @@ DEFAULTS: dict[str, dict] = {
     # the table's defaults when this study started (2026-12-15), with the
     # step they had then: the bidisperse scenes' cap went to 1e-2 s on the
     # study's own evidence, and the variants measured before stay comparable
-    "current": {"max_delta_t": 5e-3, "relaxed_outer_pressure": False, **BEFORE_PRESSURE_WORK,
-                **TWO_ALPHA_SUBCYCLES},
+    "current": {"max_delta_t": 5e-3, "relaxed_outer_pressure": False, **BEFORE_PRESSURE_WORK},
     "cell-centred-schaeffer": {**CELL_CENTRED_SCHAEFFER_DEFAULTS, "delta_t": 1e-3,
-                               "relaxed_outer_pressure": False, **BEFORE_PRESSURE_WORK,
-                               **TWO_ALPHA_SUBCYCLES},
+                               "relaxed_outer_pressure": False, **BEFORE_PRESSURE_WORK},
     # the scene table's size scene (the segregation closures, the 1e-2 s
     # cap) with every outer corrector's p_rgh solved to the end, as when
     # issue 25's levers were measured on it; its core builds over a
     # revolution, so give it a horizon of one (--horizon 30 --window-start 20);
     # before the mixture's pressure work
-    "segregation": {"relaxed_outer_pressure": False, **BEFORE_PRESSURE_WORK,
-                    **TWO_ALPHA_SUBCYCLES},
+    "segregation": {"relaxed_outer_pressure": False, **BEFORE_PRESSURE_WORK},
     # the scene table's size scene since the runaway's cause was found: the
     # mixture's pressure work, partial elimination, the relaxed outer
-    # pressure (--horizon 30 --window-start 20), with the solver's 2 alpha
-    # sub-cycles, as when its levers were measured
+    # pressure (--horizon 30 --window-start 20)
     "work": {"relaxed_outer_pressure": True, "pressure_work": "mixture",
-             "partial_elimination": True, **TWO_ALPHA_SUBCYCLES},
+             "partial_elimination": True},
 }
 #: where each defaults' cases and table go unless told
 OUTPUTS = {"current": (Path("run/speed_error_current"), Path("docs/results/speed_error.csv")),

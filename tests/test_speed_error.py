@@ -153,12 +153,11 @@ def test_variants_change_the_named_defaults_only():
     now = speed_error.variant_scene("maxCo 1, maxDeltaT 5e-3", 10.0, 0.25)
     assert now == load_scene("size", end_time=10.0, write_interval=0.25, stop_when_steady=False,
                              max_delta_t=5e-3, relaxed_outer_pressure=False,
-                             pressure_work="phase", partial_elimination=False,
-                             n_alpha_subcycles=2)
+                             pressure_work="phase", partial_elimination=False)
     # pinned against later defaults
     table = load_scene("size")
     assert table.relaxed_outer_pressure and table.partial_elimination
-    assert table.pressure_work == "mixture" and table.n_alpha_subcycles == 1
+    assert table.pressure_work == "mixture"
     old = speed_error.variant_scene("maxCo 0.5", 10.0, 0.25, "cell-centred-schaeffer")
     assert (old.face_momentum, old.friction_angle, old.delta_t, old.max_co) == (False, 40.0, 1e-3, 0.5)
     assert old.frictional_stress_model == "JohnsonJacksonSchaeffer"
@@ -171,7 +170,7 @@ def test_the_new_defaults_levers_change_only_what_they_name():
     """Under --defaults work: the levers keep the mixture's work and partial elimination."""
     default = speed_error.variant_scene("maxCo 1, maxDeltaT 1e-2", 30.0, 0.25, "work")
     assert (default.pressure_work, default.partial_elimination,
-            default.relaxed_outer_pressure, default.n_alpha_subcycles) == ("mixture", True, True, 2)
+            default.relaxed_outer_pressure) == ("mixture", True, True)
     combo = speed_error.variant_scene("2 outer correctors, 1 alpha sub-cycle", 30.0, 0.25, "work")
     assert (combo.n_outer_correctors, combo.n_alpha_subcycles, combo.n_procs) == (2, 1, 1)
     assert (combo.max_co, combo.max_delta_t, combo.pressure_work) == (
