@@ -44,6 +44,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -100,8 +101,23 @@ def cpu_ms_per_step(log_text: str) -> float:
     return 1e3 * (cpu[-1] - cpu[0]) / (len(cpu) - 1)
 
 
-def measure_once(case: Path, steps: int, ranks: int = 1) -> float:
-    """CPU ms a step (rank 0's) of ``steps`` steps of ``case`` from its newest whole time, in scratch."""
+def measure_once(case: Path, steps: int, ranks: int = 1,
+                 ready: threading.Barrier | None = None) -> float:
+    """CPU ms a step (rank 0's) of ``steps`` steps of ``case`` from its newest whole time, in scratch.
+
+    With ``ready``, the solver starts once every party of it has its scratch case
+    (a party that fails before breaks it, so that none waits for ever).
+    """
+    try:
+        return _measure_once(case, steps, ranks, ready)
+    except BaseException:
+        if ready is not None:
+            ready.abort()
+        raise
+
+
+def _measure_once(case: Path, steps: int, ranks: int,
+                  ready: threading.Barrier | None) -> float:
     with tempfile.TemporaryDirectory(prefix="step_cost_") as tmp:
         work, solver, _ = scratch_case(case, Path(tmp), steps)
         if ranks > 1:
@@ -113,6 +129,11 @@ def measure_once(case: Path, steps: int, ranks: int = 1) -> float:
         try:
             for step in prep:
                 subprocess.run(step, cwd=work, check=True, capture_output=True)
+            if ready is not None:
+                try:
+                    ready.wait(timeout=600)
+                except threading.BrokenBarrierError:
+                    raise StepCostError(f"{case}: its other copy failed first") from None
             with open(log, "w") as out:
                 rc = subprocess.run(command, cwd=work, stdout=out,
                                     stderr=subprocess.STDOUT).returncode
@@ -135,8 +156,9 @@ ALONE, SIDE_BY_SIDE, TWO_RANKS = "alone", "side by side", "2 ranks"
 
 def measure_pair(case: Path, steps: int) -> list[float]:
     """CPU ms a step of two copies of ``case``'s steps run at once (:func:`measure_once`)."""
+    ready = threading.Barrier(2)
     with ThreadPoolExecutor(max_workers=2) as pool:
-        return list(pool.map(lambda _: measure_once(case, steps), range(2)))
+        return list(pool.map(lambda _: measure_once(case, steps, ready=ready), range(2)))
 
 
 def measure(cases: list[Path], steps: int, rounds: int,
