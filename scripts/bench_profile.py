@@ -76,11 +76,16 @@ def scratch_copy(case: Path, start: Path, work: Path, control: dict) -> None:
             dictionary[key] = value
 
 
+def is_whole(folder: Path) -> bool:
+    """Whether a written time holds the velocities (thinned times hold alpha alone)."""
+    return any(f.name.startswith("U.") for f in folder.iterdir())
+
+
 def newest_whole(case: Path) -> Path:
-    """The newest written time holding the velocities (thinned times hold alpha alone)."""
+    """The newest written time holding the velocities (:func:`is_whole`)."""
     times = [(t, path) for t, path in time_folders(case) if t > 0]
     for _, path in reversed(times):
-        if any(f.name.startswith("U.") for f in path.iterdir()):
+        if is_whole(path):
             return path
     raise SystemExit(f"bench_profile: {case} has no written time beyond 0 with velocities:"
                      " run it first")

@@ -105,19 +105,8 @@ def measure_once(case: Path, steps: int, ranks: int = 1,
                  ready: threading.Barrier | None = None) -> float:
     """CPU ms a step (rank 0's) of ``steps`` steps of ``case`` from its newest whole time, in scratch.
 
-    With ``ready``, the solver starts once every party of it has its scratch case
-    (a party that fails before breaks it, so that none waits for ever).
+    With ``ready``, the solver starts once every party of it has its scratch case.
     """
-    try:
-        return _measure_once(case, steps, ranks, ready)
-    except BaseException:
-        if ready is not None:
-            ready.abort()
-        raise
-
-
-def _measure_once(case: Path, steps: int, ranks: int,
-                  ready: threading.Barrier | None) -> float:
     with tempfile.TemporaryDirectory(prefix="step_cost_") as tmp:
         work, solver, _ = scratch_case(case, Path(tmp), steps)
         if ranks > 1:
@@ -157,8 +146,16 @@ ALONE, SIDE_BY_SIDE, TWO_RANKS = "alone", "side by side", "2 ranks"
 def measure_pair(case: Path, steps: int) -> list[float]:
     """CPU ms a step of two copies of ``case``'s steps run at once (:func:`measure_once`)."""
     ready = threading.Barrier(2)
+
+    def copy(_: int) -> float:
+        try:
+            return measure_once(case, steps, ready=ready)
+        except BaseException:
+            ready.abort()        # the other copy stops waiting for this one
+            raise
+
     with ThreadPoolExecutor(max_workers=2) as pool:
-        return list(pool.map(lambda _: measure_once(case, steps, ready=ready), range(2)))
+        return list(pool.map(copy, range(2)))
 
 
 def measure(cases: list[Path], steps: int, rounds: int,

@@ -49,7 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bench_profile import scratch_copy
+from bench_profile import is_whole, scratch_copy
 from cases.run import set_aside_incomplete
 from cases.variants import case_folder
 from postprocess.io import CaseError, as_case, time_folder, time_folders
@@ -64,13 +64,13 @@ MADE_FOR = "theta_bursts.json"
 
 
 def whole_start(case: Path, start: float) -> Path:
-    """The written time ``start`` of ``case``, with its velocities and Theta (not thinned)."""
+    """The written time ``start`` of ``case``, whole (not thinned to the fractions)."""
     try:
         folder = time_folder(case, start)
     except CaseError:
         raise ValueError(f"{case} has no written time {start:g}") from None
-    if not any(f.name.startswith("Theta.") for f in folder.iterdir()):
-        raise ValueError(f"{case}'s time {start:g} is thinned (no Theta): rerun from a whole one")
+    if not is_whole(folder):
+        raise ValueError(f"{case}'s time {start:g} is thinned: rerun from a whole one")
     return folder
 
 
